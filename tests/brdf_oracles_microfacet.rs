@@ -142,7 +142,7 @@ fn cook_torrance_variants_match_the_python_f64_oracle() {
 }
 
 // ---------------------------------------------------------------- properties (until the shared
-// harness `tests/brdf_properties.rs` carries rows for these models, and afterwards as a
+// harness `tests/brdf_models.rs` carries rows for these models, and afterwards as a
 // variant-by-variant sweep it does not do)
 
 /// Small deterministic generator (SplitMix64).

@@ -21,7 +21,7 @@
 //! integral has a budget of its own and reports its error rather than failing, so the outer
 //! rule decides.
 //!
-//! Accuracy (measured in `tests/brdf_properties.rs`): on lobes with known albedo (normalised
+//! Accuracy (measured in `tests/brdf_models.rs`): on lobes with known albedo (normalised
 //! Phong, α = 1…10⁵, θ_i = 0/30/60°; normalised Blinn-Phong at 0°; Lambert) the true error is
 //! ≤ 2·10⁻⁷, the f32 evaluation error of the BRDF itself, and always below the estimate
 //! (10⁻⁸…5·10⁻⁵). The floor of the method is the f32 resolution of directions: a lobe a few

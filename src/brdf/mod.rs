@@ -17,7 +17,7 @@
 //! * or *λ inside the lobe* ([`SpectralFactor::LambdaInside`]): no factorisation.
 //!
 //! The identity `eval = Σ_t factor_t(x_t, λ) · geometric_t (+ λ-inside terms)` is a contract:
-//! `tests/brdf_properties.rs` rebuilds `eval` from the declaration for random inputs, so a
+//! `tests/brdf_models.rs` rebuilds `eval` from the declaration for random inputs, so a
 //! model cannot claim to be separable and be wrong. `eval_lanes` is written from the paper's
 //! formula, independently of `term_weights`.
 

@@ -16,7 +16,7 @@
 //! weight (no spectrum lookup per pixel); a factor of one scalar (conductor Fresnel of cosθ_d)
 //! is evaluated at the three lanes with the reduced n, k; a λ-inside term is evaluated at the
 //! three lanes. This is `eval_lanes` at the lanes by the terms contract every model is tested
-//! against (`tests/brdf_properties.rs`; here `term_path_equals_eval_lanes`), and it is the same
+//! against (`tests/brdf_models.rs`; here `term_path_equals_eval_lanes`), and it is the same
 //! work as `auto` with a three-lane evaluation in place of each precomputed XYZ table, so
 //! `auto`/`rgb` timings compare exactly the cost of spectral integration.
 //!

@@ -1,0 +1,104 @@
+//! The per-model BRDF tests: one unit per registered model in `tests/brdf/models/<model>.rs`
+//! (its property row, limits and oracle hookup) over the shared harness `tests/brdf/harness.rs`;
+//! `tests/brdf/README.md` explains how to add one. Each unit's tests are named after it
+//! (`blinn_phong::reciprocity`), so `cargo test --release --test brdf_models blinn` runs Blinn's
+//! and Blinn-Phong's checks, and one failing model does not hide another.
+//!
+//! This file holds the checks over the whole registry and the proof of the albedo integrator the
+//! units' `albedo` tests rely on.
+
+mod common;
+#[macro_use]
+#[path = "brdf/harness.rs"]
+mod harness;
+
+include!(concat!(env!("OUT_DIR"), "/brdf_model_units.rs"));
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use harness::*;
+use prism::brdf::albedo::{Options, directional_albedo};
+use prism::brdf::{Brdf, lookup, models};
+
+#[test]
+fn every_registered_model_has_a_unit() {
+    let missing: Vec<&str> =
+        models().iter().map(|m| m.id).filter(|id| !UNITS.iter().any(|(_, r)| r.id == *id)).collect();
+    assert!(missing.is_empty(), "registered models without a unit in tests/brdf/models/: {missing:?}");
+    for (i, (module, r)) in UNITS.iter().enumerate() {
+        assert!(lookup(r.id).is_ok(), "tests/brdf/models/{module}.rs names no registered model `{}`", r.id);
+        assert_eq!(*module, r.id.replace('-', "_"), "the unit of `{}` must be named after it", r.id);
+        assert!(UNITS[i + 1..].iter().all(|(_, s)| s.id != r.id), "two units for `{}`", r.id);
+        assert!(!r.limits.is_empty(), "`{}` has no limit", r.id);
+        assert!(!r.families.is_empty(), "`{}` draws nothing", r.id);
+    }
+}
+
+#[test]
+fn albedo_integrator_on_known_lobes() {
+    integrator_known_lobes().unwrap();
+}
+
+/// The albedo integrator on lobes with known albedo, printed as a table; a uniform 64 × 128
+/// midpoint grid over (θ_o, φ_o) is shown beside it to make the point of the lobe-centred
+/// parametrisation (it misses the α = 10⁴ lobe at 60°).
+fn integrator_known_lobes() -> R {
+    let mut lines = vec![format!(
+        "{:<32} {:>6} {:>14} {:>10} {:>10} {:>8}",
+        "lobe", "θ_i", "albedo", "|Δ|", "estimate", "evals"
+    )];
+    let mut cases: Vec<(String, Arc<dyn Brdf>, f64, f64)> = Vec::new();
+    for alpha in [1.0, 100.0, 1e4, 1e5] {
+        let set = [("ks", f(1.0)), ("alpha", f(alpha)), ("albedo", f(0.0))];
+        cases.push((format!("phong-normalized α={alpha}"), build("phong-normalized", &set), 0.0, 1.0));
+        cases.push((
+            format!("blinn-phong-normalized α={alpha}"),
+            build("blinn-phong-normalized", &set),
+            0.0,
+            1.0,
+        ));
+        if alpha >= 100.0 {
+            cases.push((format!("phong-normalized α={alpha}"), build("phong-normalized", &set), 60.0, 0.5));
+            cases.push((
+                format!("phong-normalized α={alpha}"),
+                build("phong-normalized", &set),
+                30.0,
+                30f32.to_radians().cos() as f64,
+            ));
+        }
+    }
+    cases.push(("lambert ρ=1".into(), build("lambert", &[("albedo", f(1.0))]), 75.0, 1.0));
+    for (name, b, th, exact) in &cases {
+        let wi = dir(th.to_radians().cos(), 0.3);
+        // the exact value refers to the f32 direction actually used
+        let exact = if *th == 0.0 || name.starts_with("lambert") { *exact } else { wi.z as f64 };
+        let e = directional_albedo(b.as_ref(), wi, &[550.0], &Options::default());
+        let d = (e.value[0] - exact).abs();
+        lines.push(format!(
+            "{name:<32} {th:>6} {:>14.9} {d:>10.2e} {:>10.2e} {:>8}",
+            e.value[0], e.error, e.evals
+        ));
+        close(&e, 0, exact, 2e-5, name)?;
+    }
+    // the naive grid on the α = 10⁴ lobe at 60°
+    let b = build("phong-normalized", &[("ks", f(1.0)), ("alpha", f(1e4)), ("albedo", f(0.0))]);
+    let wi = dir(0.5, 0.3);
+    let (nt, np) = (64, 128);
+    let mut naive = 0.0;
+    for i in 0..nt {
+        let th = (i as f64 + 0.5) * PI / 2.0 / nt as f64;
+        for j in 0..np {
+            let ph = (j as f64 + 0.5) * 2.0 * PI / np as f64;
+            let wo = dir(th.cos(), ph);
+            naive += b.eval_one(wi, wo, 550.0) as f64
+                * th.cos()
+                * th.sin()
+                * (PI / 2.0 / nt as f64)
+                * (2.0 * PI / np as f64);
+        }
+    }
+    lines.push(format!("uniform 64×128 grid, phong-normalized α=1e4 at 60°: {naive:.6} (exact 0.5)"));
+    println!("{}", lines.join("\n"));
+    ensure((naive - 0.5).abs() > 0.01, || "the naive grid unexpectedly resolved the lobe".into())
+}
