@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Renders every bundled scene and every Mitsuba fixture in every spectral mode (48 px wide,
+# 4 spp) and writes one pixel hash per (scene, mode) to the file given (default: stdout).
+# Run it before and after a refactoring and diff the two files: equal lines = bit-identical.
+#   tools/refactor/render_hashes.sh /tmp/after.txt && diff tools/refactor/render_hashes_before.txt /tmp/after.txt
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+scenes=(scenes/*.toml tests/fixtures/mitsuba/*.xml tests/fixtures/mitsuba/*.toml)
+cargo run --quiet --release --example render_hashes -- "${scenes[@]}" > "${1:-/dev/stdout}"
