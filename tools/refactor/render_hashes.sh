@@ -5,5 +5,6 @@
 #   tools/refactor/render_hashes.sh /tmp/after.txt && diff tools/refactor/render_hashes_before.txt /tmp/after.txt
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-scenes=(scenes/*.toml tests/fixtures/mitsuba/*.xml tests/fixtures/mitsuba/*.toml)
+# include_bsdfs.xml is a fragment that gaussian_include.xml <include>s, not a scene
+scenes=(scenes/*.toml $(ls tests/fixtures/mitsuba/*.xml | grep -v include_bsdfs) tests/fixtures/mitsuba/*.toml)
 cargo run --quiet --release --example render_hashes -- "${scenes[@]}" > "${1:-/dev/stdout}"
