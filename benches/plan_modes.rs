@@ -1,4 +1,4 @@
-//! Spectral modes against the `rgb` baseline, on one thread (issue [6/14]):
+//! Spectral modes against the `rgb` baseline, on one thread:
 //!
 //! ```sh
 //! cargo bench --bench plan_modes
@@ -7,10 +7,9 @@
 //! * **per sample**: ns per camera sample of the whole direct-lighting path (`Context::sample`:
 //!   camera ray, intersection, shadow rays, shading, ambient) over a pixel grid of the scene at
 //!   4 spp: what a render costs per sample, without threads, tiles or the film;
-//! * **shading**: ns per (shading point, light) of the shading alone, per material: `auto`'s
-//!   `Precomputed::shade`, `rgb`'s three lanes (`RgbData::light`, then to the film's XYZ as the
-//!   render does), and the per-wavelength
-//!   modes' `shade_light` (Monte Carlo modes draw their wavelengths per call, as a render does
+//! * **shading**: ns per (shading point, light) of the shading alone, per material: the spectral
+//!   estimator's `light_xyz` in each mode (`auto`'s precomputed terms, `rgb`'s three lanes, the
+//!   per-wavelength rules; Monte Carlo modes draw their wavelengths per call, as a render does
 //!   per sample), at 4096 random direction pairs in the upper hemisphere, light 0.
 //!
 //! Times are this thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`, so time the scheduler gives to
@@ -22,10 +21,10 @@ use std::hint::black_box;
 use std::path::Path;
 
 use glam::{DVec3, Vec3};
-use prism::plan::{Plan, Precomputed};
+use prism::plan::Plan;
+use prism::render::estimator::Estimator;
 use prism::render::integrator::{Context, LitLight};
-use prism::render::rgb::RgbData;
-use prism::render::spectral::{LambdaRules, McLambdas, Scratch, shade_light};
+use prism::render::spectral::Scratch;
 use prism::render::stats::Counters;
 use prism::scene::{self, Scene, SpectralMode};
 
@@ -95,56 +94,23 @@ fn pairs() -> Vec<(Vec3, Vec3)> {
     (0..PAIRS).map(|_| (dir(), dir())).collect()
 }
 
-/// ns per (shading point, light) of material `m` under `sc`'s mode.
+/// ns per (shading point, light) of material `m` under `sc`'s mode: the estimator's
+/// `light_xyz` (Monte Carlo modes draw their wavelengths per call, as a render does per sample).
 fn shading(sc: &Scene, m: usize, dirs: &[(Vec3, Vec3)]) -> f64 {
-    let brdf = sc.materials[m].brdf.as_ref();
+    let plan = Plan::build(sc);
+    let est = Estimator::new(sc, &plan).unwrap();
     let mut counters = Counters::default();
     let mut scratch = Scratch::default();
-    match sc.settings.spectral {
-        SpectralMode::Auto => {
-            let plan = Plan::build(sc);
-            let pre = Precomputed::new(&plan, sc).unwrap();
-            let shape = plan.light_shape[0];
-            best_ns(REPS, dirs.len(), || {
-                dirs.iter()
-                    .map(|&(wi, wo)| pre.shade(m, brdf, wi, wo, shape, &mut scratch.f, &mut counters).y)
-                    .sum()
+    best_ns(REPS, dirs.len(), || {
+        dirs.iter()
+            .enumerate()
+            .map(|(k, &(wi, wo))| {
+                let wl = est.wavelengths(sc, k as u64, 0, 1);
+                let l = LitLight { light: 0, wi_l: wi, g: 1.0 };
+                est.light_xyz(sc, m, &l, wo, &wl, &mut scratch, &mut counters).y
             })
-        }
-        SpectralMode::Rgb { point_samples } => {
-            let data = RgbData::new(sc, point_samples).unwrap();
-            best_ns(REPS, dirs.len(), || {
-                dirs.iter()
-                    .map(|&(wi, wo)| {
-                        let l = LitLight { light: 0, wi_l: wi, g: 1.0 };
-                        data.to_film(data.light(m, &l, wo, &mut counters)).y
-                    })
-                    .sum()
-            })
-        }
-        mode => {
-            let rules = LambdaRules::new(mode, &sc.lights, sc.settings.observer).unwrap();
-            let light = &sc.lights[0];
-            let mc = |k: usize| match &rules {
-                LambdaRules::MonteCarlo { strategy, n } => Some(McLambdas::new(
-                    *strategy,
-                    *n,
-                    (k as f64 * 0.618_033_988_75).fract(),
-                    sc.settings.observer,
-                )),
-                _ => None,
-            };
-            best_ns(REPS, dirs.len(), || {
-                dirs.iter()
-                    .enumerate()
-                    .map(|(k, &(wi, wo))| {
-                        let l = mc(k);
-                        shade_light(&rules, l.as_ref(), brdf, wi, wo, light, 0, &mut scratch, &mut counters).y
-                    })
-                    .sum()
-            })
-        }
-    }
+            .sum()
+    })
 }
 
 fn main() {

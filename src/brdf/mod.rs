@@ -158,7 +158,7 @@ pub trait Brdf: Send + Sync + Debug {
     }
 }
 
-impl dyn Brdf {
+impl dyn Brdf + '_ {
     /// f_r at the wavelengths a ray carries.
     pub fn eval<const N: usize>(&self, wi: Vec3, wo: Vec3, wl: &SampledWavelengths<N>) -> SampledSpectrum<N> {
         let mut out = [0.0; N];
@@ -173,36 +173,45 @@ impl dyn Brdf {
         out[0]
     }
 
-    /// f_r rebuilt from the declared terms (the contract `eval` must meet).
-    pub fn eval_from_terms(&self, wi: Vec3, wo: Vec3, lambda: &[f32], out: &mut [f32]) {
+    /// The one walk over the declared terms at (ω_i, ω_o): `visit(t, term, weight)` for each
+    /// term in order, with its geometric weight and scalar argument (λ-inside terms get a zero
+    /// weight). [`eval_from_terms`](Self::eval_from_terms), the exact (`auto`) estimator and the
+    /// rgb estimator are each this walk with their own per-term data.
+    #[inline]
+    pub fn walk_terms(&self, wi: Vec3, wo: Vec3, mut visit: impl FnMut(usize, &Term, TermWeight)) {
         let terms = self.terms();
         let mut w = [TermWeight::default(); MAX_TERMS];
         let w = &mut w[..terms.len()];
         self.term_weights(wi, wo, w);
+        for (t, term) in terms.iter().enumerate() {
+            visit(t, term, w[t]);
+        }
+    }
+
+    /// f_r rebuilt from the declared terms (the contract `eval` must meet).
+    pub fn eval_from_terms(&self, wi: Vec3, wo: Vec3, lambda: &[f32], out: &mut [f32]) {
         out.fill(0.0);
         let mut tmp = vec![0.0f32; lambda.len()];
-        for (t, (term, tw)) in terms.iter().zip(w.iter()).enumerate() {
-            match &term.factor {
-                SpectralFactor::Spectrum(s) => {
-                    s.eval_lanes(lambda, &mut tmp);
-                    for (o, v) in out.iter_mut().zip(&tmp) {
-                        *o += v * tw.geometric;
-                    }
-                }
-                SpectralFactor::OfScalar(f) => {
-                    f.eval_lanes(tw.x, lambda, &mut tmp);
-                    for (o, v) in out.iter_mut().zip(&tmp) {
-                        *o += v * tw.geometric;
-                    }
-                }
-                SpectralFactor::LambdaInside => {
-                    self.eval_term_lanes(t, wi, wo, lambda, &mut tmp);
-                    for (o, v) in out.iter_mut().zip(&tmp) {
-                        *o += v;
-                    }
+        self.walk_terms(wi, wo, |t, term, tw| match &term.factor {
+            SpectralFactor::Spectrum(s) => {
+                s.eval_lanes(lambda, &mut tmp);
+                for (o, v) in out.iter_mut().zip(&tmp) {
+                    *o += v * tw.geometric;
                 }
             }
-        }
+            SpectralFactor::OfScalar(f) => {
+                f.eval_lanes(tw.x, lambda, &mut tmp);
+                for (o, v) in out.iter_mut().zip(&tmp) {
+                    *o += v * tw.geometric;
+                }
+            }
+            SpectralFactor::LambdaInside => {
+                self.eval_term_lanes(t, wi, wo, lambda, &mut tmp);
+                for (o, v) in out.iter_mut().zip(&tmp) {
+                    *o += v;
+                }
+            }
+        });
     }
 
     /// True when no term needs per-wavelength evaluation of the lobe.

@@ -26,7 +26,7 @@ use crate::brdf::SpectralFactor;
 use crate::colour::Observer;
 use crate::scene::{Scene, ShapeDesc, SpectralMode};
 
-pub use precompute::Precomputed;
+pub use precompute::{Precompute, Precomputed};
 
 /// Default |ΔXYZ| bound of the scalar tables, relative to the light's luminance.
 pub const TABLE_TOLERANCE: f64 = 1e-5;

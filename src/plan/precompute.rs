@@ -1,18 +1,40 @@
 //! The precomputed data an `auto` render reads: per (material term, light shape) an XYZ
 //! constant, an XYZ(x) table or a quadrature rule; per material the ambient XYZ.
-//! Counted in `precompute.*`, never in `shading.per_wavelength_evaluations`.
+//! Counted in `precompute.*`, never in `shading.per_wavelength_evaluations`. The per-pixel
+//! kernel that reads it is the exact estimator (`render::estimator`).
 
 use std::sync::Arc;
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 use super::table::XyzTable;
 use super::{Plan, TermHow};
-use crate::brdf::{Brdf, MAX_TERMS, SpectralFactor, TermWeight};
-use crate::render::stats::{Counters, Precompute};
+use crate::brdf::SpectralFactor;
 use crate::scene::Scene;
 use crate::spectrum::quadrature::QuadratureRule;
 use crate::spectrum::{LAMBDA_MIN, N_1NM, Spectrum};
+
+/// Work done once per render, before pixels (the `precompute.*` counters of `--stats`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Precompute {
+    /// Precomputed XYZ constants and tables.
+    pub tables: u64,
+    /// Quadrature nodes built.
+    pub nodes: u64,
+    /// Bytes held by the precomputed tables.
+    pub bytes: u64,
+    /// Per-wavelength evaluations spent building them.
+    pub per_wavelength_evaluations: u64,
+}
+
+impl std::ops::AddAssign for Precompute {
+    fn add_assign(&mut self, o: Precompute) {
+        self.tables += o.tables;
+        self.nodes += o.nodes;
+        self.bytes += o.bytes;
+        self.per_wavelength_evaluations += o.per_wavelength_evaluations;
+    }
+}
 
 /// What one term needs per light shape.
 #[derive(Clone, Debug)]
@@ -122,51 +144,5 @@ impl Precomputed {
             });
         }
         Ok(Precomputed { terms, ambient, stats })
-    }
-
-    /// XYZ of `f_r(ω_i, ω_o) × S_norm` for material `m` and light shape `shape`, with unit
-    /// geometric factor, from the declared terms.
-    #[inline]
-    pub fn shade(
-        &self,
-        m: usize,
-        brdf: &dyn Brdf,
-        wi: Vec3,
-        wo: Vec3,
-        shape: usize,
-        scratch: &mut Vec<f32>,
-        counters: &mut Counters,
-    ) -> DVec3 {
-        counters.shading.brdf_evaluations += 1;
-        let terms = &self.terms[m];
-        let mut w = [TermWeight::default(); MAX_TERMS];
-        let w = &mut w[..terms.len()];
-        brdf.term_weights(wi, wo, w);
-        let mut acc = DVec3::ZERO;
-        for (t, data) in terms.iter().enumerate() {
-            match data {
-                TermData::Xyz(v) => {
-                    if w[t].geometric != 0.0 {
-                        acc += v[shape] * w[t].geometric as f64;
-                    }
-                }
-                TermData::Table(tabs) => {
-                    if w[t].geometric != 0.0 {
-                        let x = tabs[shape].lookup(w[t].x);
-                        acc += DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w[t].geometric as f64;
-                    }
-                }
-                TermData::Rule(rules) => {
-                    let (rule, lanes) = &rules[shape];
-                    scratch.resize(lanes.len(), 0.0);
-                    brdf.eval_term_lanes(t, wi, wo, lanes, scratch);
-                    counters.shading.per_wavelength_evaluations += lanes.len() as u64;
-                    for (k, f) in scratch.iter().enumerate() {
-                        acc += rule.weights[k] * *f as f64;
-                    }
-                }
-            }
-        }
-        acc
     }
 }

@@ -12,17 +12,15 @@
 
 use glam::{DVec3, Vec3};
 
-use super::rgb::RgbData;
-use super::sampler::{dim, hash, pixel_position, uniform};
+use super::estimator::Estimator;
+use super::sampler::pixel_position;
 use super::shading::Surface;
-use super::spectral::{LambdaRules, McLambdas, Scratch, shade_light};
+use super::spectral::Scratch;
 use super::stats::{Counters, Stats};
 use crate::error::InputError;
 use crate::geometry::{Frame, Hit, Ray, World};
-use crate::plan::{Plan, Precomputed};
-use crate::scene::{Filter, LightKind, Scene, SpectralMode};
-use crate::spectrum::quadrature::QuadratureRule;
-use crate::spectrum::sampling::stratified_u;
+use crate::plan::Plan;
+use crate::scene::{Filter, LightKind, Scene};
 
 /// What one sample returns.
 #[derive(Clone, Copy, Debug, Default)]
@@ -49,107 +47,40 @@ pub struct Context<'a> {
     pub scene: &'a Scene,
     pub world: &'a World,
     pub plan: &'a Plan,
-    /// `auto`: the plan's precomputed constants, tables and rules.
-    pre: Option<Precomputed>,
-    /// Per-wavelength modes: how each light's wavelengths are integrated.
-    rules: Option<LambdaRules>,
-    /// Monte Carlo modes with flat/Gouraud objects: the deterministic (`auto`) data their face
-    /// and vertex evaluations use.
-    vertex_pre: Option<(Plan, Precomputed)>,
-    /// `rgb`, `rgb:point`: reduced colours and rebuilt BRDFs (see [`super::rgb`]).
-    rgb: Option<RgbData>,
-    /// Per material: the ambient XYZ `Σ k_a L_a cmf / Σȳ` under a deterministic rule.
-    ambient_xyz: Vec<Option<DVec3>>,
-    /// Per material: k_a·L_a as one spectrum (for Monte Carlo ambient).
-    ambient_spectrum: Vec<Option<crate::spectrum::Spectrum>>,
+    /// The spectral estimator of the scene's mode.
+    estimator: Estimator,
+    /// Monte Carlo modes with flat/Gouraud objects: the exact estimator their face and vertex
+    /// evaluations use (cached values must not carry spectral noise).
+    vertex_estimator: Option<Estimator>,
     /// Per object: how its surface is shaded.
     surfaces: Vec<Surface>,
 }
 
 impl<'a> Context<'a> {
     pub fn new(scene: &'a Scene, world: &'a World, plan: &'a Plan) -> Result<Context<'a>, InputError> {
-        let observer = scene.settings.observer;
-        let mode = scene.settings.spectral;
-        let (pre, rules, rgb) = match mode {
-            SpectralMode::Auto => (Some(Precomputed::new(plan, scene)?), None, None),
-            SpectralMode::Rgb { point_samples } => (None, None, Some(RgbData::new(scene, point_samples)?)),
-            mode => (None, Some(LambdaRules::new(mode, &scene.lights, observer)?), None),
-        };
+        let estimator = Estimator::new(scene, plan)?;
         let surfaces = Surface::for_scene(scene, world);
-        let needs_vertex_rule =
-            mode.is_monte_carlo() && surfaces.iter().any(|s| !matches!(s, Surface::Phong));
-        let vertex_pre = if needs_vertex_rule {
-            let auto = Plan::build_for(scene, SpectralMode::Auto);
-            let p = Precomputed::new(&auto, scene)?;
-            Some((auto, p))
-        } else {
-            None
-        };
-        let mut ambient_xyz = Vec::new();
-        let mut ambient_spectrum = Vec::new();
-        let amb_rule = match (&scene.ambient, mode) {
-            (Some(a), SpectralMode::Grid { step }) => {
-                Some(QuadratureRule::grid(step, observer, &a.radiance)?)
-            }
-            (Some(a), SpectralMode::Quadrature { k }) => {
-                Some(QuadratureRule::build(k as usize, observer, &a.radiance)?)
-            }
-            _ => None,
-        };
-        for m in &scene.materials {
-            let ka = scene.ambient.as_ref().and(m.ambient_coefficient());
-            ambient_xyz.push(match (&amb_rule, &ka) {
-                (Some(r), Some(ka)) => Some(r.apply(|l| ka.eval(l))),
-                _ => None,
-            });
-            ambient_spectrum.push(match (&scene.ambient, ka) {
-                (Some(a), Some(ka)) => Some(crate::spectrum::Spectrum::Product(
-                    std::sync::Arc::new(ka),
-                    std::sync::Arc::new(a.radiance.clone()),
-                )),
-                _ => None,
-            });
-        }
-        if let Some(p) = &pre {
-            ambient_xyz.clone_from(&p.ambient);
-        }
-        Ok(Context {
-            scene,
-            world,
-            plan,
-            pre,
-            rules,
-            vertex_pre,
-            rgb,
-            ambient_xyz,
-            ambient_spectrum,
-            surfaces,
-        })
+        let needs_exact_vertices =
+            estimator.is_monte_carlo() && surfaces.iter().any(|s| !matches!(s, Surface::Phong));
+        let vertex_estimator = if needs_exact_vertices { Some(Estimator::exact_for(scene)?) } else { None };
+        Ok(Context { scene, world, plan, estimator, vertex_estimator, surfaces })
     }
 
     pub fn fill_precompute_stats(&self, stats: &mut Stats) {
-        if let Some(p) = &self.pre {
-            stats.precompute = p.stats;
-        } else if let Some(r) = &self.rules {
-            let (tables, nodes) = r.precompute_counts();
-            stats.precompute.tables = tables;
-            stats.precompute.nodes = nodes;
-            stats.precompute.bytes = nodes * 32;
-        } else if let Some(r) = &self.rgb {
-            stats.precompute.tables = r.reductions;
-            stats.precompute.bytes = r.reductions * 24;
-            stats.precompute.per_wavelength_evaluations = r.reduction_evaluations;
-            stats.spectral_mode = RgbData::describe_mode(r.point).to_string();
-            if !r.point && !stats.tables_loaded.iter().any(|t| t == "D65") {
-                stats.tables_loaded.push("D65".to_string());
-            }
+        self.estimator.add_precompute_stats(stats);
+        if let Some(v) = &self.vertex_estimator {
+            v.add_precompute_stats(stats);
         }
-        if let Some((_, p)) = &self.vertex_pre {
-            stats.precompute.tables += p.stats.tables;
-            stats.precompute.nodes += p.stats.nodes;
-            stats.precompute.bytes += p.stats.bytes;
-            stats.precompute.per_wavelength_evaluations += p.stats.per_wavelength_evaluations;
-        }
+    }
+
+    /// The estimator of pixel samples.
+    pub fn estimator(&self) -> &Estimator {
+        &self.estimator
+    }
+
+    /// The estimator of flat faces and Gouraud vertices: deterministic in every mode.
+    pub(super) fn vertex_estimator(&self) -> &Estimator {
+        self.vertex_estimator.as_ref().unwrap_or(&self.estimator)
     }
 
     pub fn scratch(&self) -> Scratch {
@@ -224,64 +155,6 @@ impl<'a> Context<'a> {
         }
     }
 
-    /// XYZ of one lit light with unit geometric factor, under the mode's rule; `mc` carries the
-    /// sample's wavelengths in Monte Carlo modes. `deterministic` forces the deterministic rule
-    /// (flat faces and Gouraud vertices).
-    pub(super) fn light_xyz(
-        &self,
-        material: usize,
-        l: &LitLight,
-        wo_l: Vec3,
-        mc: Option<&McLambdas>,
-        deterministic: bool,
-        scratch: &mut Scratch,
-        counters: &mut Counters,
-    ) -> DVec3 {
-        if let Some(rgb) = &self.rgb {
-            return rgb.to_film(rgb.light(material, l, wo_l, counters));
-        }
-        let brdf = self.scene.materials[material].brdf.as_ref();
-        let auto = match (&self.pre, &self.vertex_pre) {
-            (Some(p), _) => Some((self.plan, p)),
-            (None, Some((plan, p))) if deterministic => Some((plan, p)),
-            _ => None,
-        };
-        if let Some((plan, pre)) = auto {
-            let shape = plan.light_shape[l.light];
-            return pre.shade(material, brdf, l.wi_l, wo_l, shape, &mut scratch.f, counters);
-        }
-        let rules = self.rules.as_ref().expect("a render has precomputed data or per-λ rules");
-        shade_light(rules, mc, brdf, l.wi_l, wo_l, &self.scene.lights[l.light], l.light, scratch, counters)
-    }
-
-    /// The ambient XYZ of `material`: deterministic when precomputed, else estimated with the
-    /// sample's wavelengths.
-    pub(super) fn ambient(&self, material: usize, mc: Option<&McLambdas>, counters: &mut Counters) -> DVec3 {
-        if let Some(rgb) = &self.rgb {
-            return match rgb.ambient(material) {
-                Some(a) => rgb.to_film(a),
-                None => {
-                    counters.skipped_ambient += 1;
-                    DVec3::ZERO
-                }
-            };
-        }
-        if let Some(a) = self.ambient_xyz[material] {
-            return a;
-        }
-        if let Some((_, p)) = &self.vertex_pre
-            && mc.is_none()
-            && let Some(a) = p.ambient[material]
-        {
-            return a;
-        }
-        if let (Some(mc), Some(a)) = (mc, &self.ambient_spectrum[material]) {
-            return mc.integrate(a);
-        }
-        counters.skipped_ambient += 1;
-        DVec3::ZERO
-    }
-
     /// The camera ray of sample `s` of pixel (px, py) and its film position.
     fn camera_ray(&self, px: u32, py: u32, s: u32) -> ((f64, f64), Ray, u64) {
         let sc = self.scene;
@@ -331,26 +204,18 @@ impl<'a> Context<'a> {
         }
         let sc = self.scene;
         let material = sc.objects[object].material;
-        let mc = match &self.rules {
-            Some(LambdaRules::MonteCarlo { strategy, n }) => {
-                // one CDF-space point per cell of width 1/(N·spp) over the pixel's samples
-                let perm_key = hash(sc.settings.seed, key, 0, dim::WAVELENGTH);
-                let xi = uniform(sc.settings.seed, key, s, dim::WAVELENGTH_JITTER);
-                let u = stratified_u(s, self.spp(), *n, perm_key, xi);
-                Some(McLambdas::new(*strategy, *n, u, sc.settings.observer))
-            }
-            _ => None,
-        };
+        let est = &self.estimator;
+        let wl = est.wavelengths(sc, key, s, self.spp());
         let frame = hit.shading_frame();
         let wo_l = frame.to_local(wo);
         let mut lit = std::mem::take(&mut scratch.lit);
         self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
         let mut xyz = DVec3::ZERO;
         for l in &lit {
-            xyz += l.g * self.light_xyz(material, l, wo_l, mc.as_ref(), false, scratch, counters);
+            xyz += l.g * est.light_xyz(sc, material, l, wo_l, &wl, scratch, counters);
         }
         scratch.lit = lit;
-        xyz += self.ambient(material, mc.as_ref(), counters);
+        xyz += est.ambient(material, &wl, counters);
         SampleValue { film, xyz, coverage: 1.0 }
     }
 
@@ -379,9 +244,9 @@ impl<'a> Context<'a> {
                 *o += l.g * f[k] as f64 * light.shape.spectrum.eval(lambda[k] as f64);
             }
         }
-        if let Some(a) = &self.ambient_spectrum[material] {
+        if let (Some(a), Some(ka)) = (&sc.ambient, sc.materials[material].ambient_coefficient()) {
             for (k, o) in out.iter_mut().enumerate() {
-                *o += a.eval(lambda[k] as f64);
+                *o += ka.eval(lambda[k] as f64) * a.radiance.eval(lambda[k] as f64);
             }
         }
         Some(out)

@@ -65,7 +65,7 @@ use glam::{DMat3, DVec3, Vec3};
 
 use super::integrator::LitLight;
 use super::stats::Counters;
-use crate::brdf::{Brdf, MAX_TERMS, ParamKind, ParamValue, ScalarSpectral, SpectralFactor, TermWeight};
+use crate::brdf::{Brdf, ParamKind, ParamValue, ScalarSpectral, SpectralFactor};
 use crate::colour::Observer;
 use crate::error::InputError;
 use crate::scene::{Material, Scene};
@@ -258,14 +258,11 @@ impl RgbMaterial {
     /// f_r at the three lanes, from the declared terms.
     #[inline]
     fn eval(&self, wi: Vec3, wo: Vec3) -> [f32; 3] {
-        let mut w = [TermWeight::default(); MAX_TERMS];
-        let w = &mut w[..self.terms.len()];
-        self.brdf.term_weights(wi, wo, w);
         let mut f = [0.0f32; 3];
         let mut tmp = [0.0f32; 3];
-        for (t, term) in self.terms.iter().enumerate() {
-            let g = w[t].geometric;
-            match term {
+        self.brdf.walk_terms(wi, wo, |t, _, w| {
+            let g = w.geometric;
+            match &self.terms[t] {
                 LaneTerm::Spectrum(v) => {
                     for c in 0..3 {
                         f[c] += v[c] * g;
@@ -273,7 +270,7 @@ impl RgbMaterial {
                 }
                 LaneTerm::Scalar(s) => {
                     if g != 0.0 {
-                        s.eval_lanes(w[t].x, &LANES, &mut tmp);
+                        s.eval_lanes(w.x, &LANES, &mut tmp);
                         for c in 0..3 {
                             f[c] += tmp[c] * g;
                         }
@@ -286,7 +283,7 @@ impl RgbMaterial {
                     }
                 }
             }
-        }
+        });
         f
     }
 }

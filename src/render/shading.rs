@@ -20,6 +20,7 @@ use std::sync::OnceLock;
 
 use glam::{DVec3, Vec2, Vec3};
 
+use super::estimator::Wavelengths;
 use super::integrator::Context;
 use super::spectral::Scratch;
 use super::stats::Counters;
@@ -122,13 +123,15 @@ fn evaluate_point(
         bary: Vec3::X,
     };
     let wo_l = frame.to_local(wo);
+    let est = ctx.vertex_estimator();
     let mut lit = std::mem::take(&mut scratch.lit);
     ctx.gather_lights(&hit, &frame, wo_l, shadows, &mut lit, counters);
     for l in &lit {
-        out[l.light] = l.g * ctx.light_xyz(material, l, wo_l, None, true, scratch, counters);
+        out[l.light] =
+            l.g * est.light_xyz(ctx.scene, material, l, wo_l, &Wavelengths::Fixed, scratch, counters);
     }
     scratch.lit = lit;
-    out[nl] = ctx.ambient(material, None, counters);
+    out[nl] = est.ambient(material, &Wavelengths::Fixed, counters);
     counters.shading.vertex_evaluations += 1;
     out
 }

@@ -14,18 +14,7 @@ pub struct Shading {
     pub vertex_evaluations: u64,
 }
 
-/// Work done once per render, before pixels.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct Precompute {
-    /// Precomputed XYZ constants and tables.
-    pub tables: u64,
-    /// Quadrature nodes built.
-    pub nodes: u64,
-    /// Bytes held by the precomputed tables.
-    pub bytes: u64,
-    /// Per-wavelength evaluations spent building them.
-    pub per_wavelength_evaluations: u64,
-}
+pub use crate::plan::precompute::Precompute;
 
 /// Work the render left out, by reason.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]

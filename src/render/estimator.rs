@@ -1,0 +1,267 @@
+//! The spectral estimator: one value per render, one variant per spectral mode, answering for a
+//! shading point the XYZ one light contributes (with unit geometric factor: the caller
+//! multiplies by `scale · cosθ_i · f_att`) and the ambient XYZ. It is built from the scene and
+//! its [`Plan`]; the integrator and the flat/Gouraud caches only call it.
+//!
+//! * [`Estimator::Exact`] (`auto`): per declared term the plan's precomputed XYZ constant,
+//!   XYZ(x) table or K-node rule (`docs/architecture.md`, "The plan"); exact with respect to
+//!   `grid:1` up to the plan's stated tolerances, and no spectral noise;
+//! * [`Estimator::PerWavelength`] (`grid:Δ`, `quadrature:K`, `hero:N`, `visible:N`): the BRDF at
+//!   every node of the mode's rule, or at the sample's Monte Carlo wavelengths;
+//! * [`Estimator::Rgb`] (`rgb`, `rgb:point`): three lanes in Mitsuba 3 `scalar_rgb` conventions,
+//!   for comparison ([`super::rgb`]).
+//!
+//! Adding a spectral mode is a variant here with its impl, and its description in the plan.
+
+use glam::{DVec3, Vec3};
+
+use super::integrator::LitLight;
+use super::rgb::RgbData;
+use super::sampler::{dim, hash, uniform};
+use super::spectral::{LambdaRules, McLambdas, Scratch, shade_light};
+use super::stats::{Counters, Stats};
+use crate::brdf::Brdf;
+use crate::error::InputError;
+use crate::plan::precompute::TermData;
+use crate::plan::{Plan, Precompute, Precomputed};
+use crate::scene::{Scene, SpectralMode};
+use crate::spectrum::Spectrum;
+use crate::spectrum::quadrature::QuadratureRule;
+use crate::spectrum::sampling::stratified_u;
+
+/// The wavelengths one pixel sample carries. Built once per sample on the stack and passed by
+/// reference (boxing the large variant would allocate per sample).
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
+pub enum Wavelengths {
+    /// The estimator integrates wavelength deterministically (precomputed data or fixed rules).
+    Fixed,
+    /// Monte Carlo wavelengths drawn for this sample.
+    Sampled(McLambdas),
+}
+
+/// `auto`: the plan's precomputed data.
+#[derive(Debug)]
+pub struct Exact {
+    /// Light index → the plan's light-shape index.
+    light_shape: Vec<usize>,
+    pre: Precomputed,
+}
+
+/// The per-wavelength modes.
+#[derive(Debug)]
+pub struct PerWavelength {
+    rules: LambdaRules,
+    /// Per material: the ambient XYZ `Σ k_a L_a cmf / Σȳ` under a deterministic rule.
+    ambient_xyz: Vec<Option<DVec3>>,
+    /// Per material: k_a·L_a as one spectrum (Monte Carlo ambient).
+    ambient_spectrum: Vec<Option<Spectrum>>,
+}
+
+/// One value per spectral mode (see the module doc).
+#[derive(Debug)]
+pub enum Estimator {
+    Exact(Exact),
+    PerWavelength(PerWavelength),
+    Rgb(RgbData),
+}
+
+impl Estimator {
+    /// The estimator of `plan`'s mode for `scene`.
+    pub fn new(scene: &Scene, plan: &Plan) -> Result<Estimator, InputError> {
+        Ok(match plan.mode {
+            SpectralMode::Auto => Estimator::Exact(Exact {
+                light_shape: plan.light_shape.clone(),
+                pre: Precomputed::new(plan, scene)?,
+            }),
+            SpectralMode::Rgb { point_samples } => Estimator::Rgb(RgbData::new(scene, point_samples)?),
+            mode => Estimator::PerWavelength(PerWavelength::new(scene, mode)?),
+        })
+    }
+
+    /// The exact (`auto`) estimator of `scene`, with its own plan: what flat faces and Gouraud
+    /// vertices use under a Monte Carlo mode (their cached values must not carry noise).
+    pub fn exact_for(scene: &Scene) -> Result<Estimator, InputError> {
+        Estimator::new(scene, &Plan::build_for(scene, SpectralMode::Auto))
+    }
+
+    /// Whether the estimator draws wavelengths per sample.
+    pub fn is_monte_carlo(&self) -> bool {
+        matches!(self, Estimator::PerWavelength(PerWavelength { rules: LambdaRules::MonteCarlo { .. }, .. }))
+    }
+
+    /// The wavelengths of sample `s` of the pixel keyed `key`: one CDF-space point per cell of
+    /// width 1/(N·spp) over the pixel's samples (`spectrum::sampling::stratified_u`).
+    pub fn wavelengths(&self, scene: &Scene, key: u64, s: u32, spp: u32) -> Wavelengths {
+        let Estimator::PerWavelength(PerWavelength {
+            rules: LambdaRules::MonteCarlo { strategy, n }, ..
+        }) = self
+        else {
+            return Wavelengths::Fixed;
+        };
+        let seed = scene.settings.seed;
+        let perm_key = hash(seed, key, 0, dim::WAVELENGTH);
+        let xi = uniform(seed, key, s, dim::WAVELENGTH_JITTER);
+        let u = stratified_u(s, spp, *n, perm_key, xi);
+        Wavelengths::Sampled(McLambdas::new(*strategy, *n, u, scene.settings.observer))
+    }
+
+    /// XYZ of one lit light with unit geometric factor.
+    pub fn light_xyz(
+        &self,
+        scene: &Scene,
+        material: usize,
+        l: &LitLight,
+        wo: Vec3,
+        wl: &Wavelengths,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        let brdf = scene.materials[material].brdf.as_ref();
+        match self {
+            Estimator::Exact(e) => exact_shade(
+                &e.pre,
+                material,
+                brdf,
+                l.wi_l,
+                wo,
+                e.light_shape[l.light],
+                &mut scratch.f,
+                counters,
+            ),
+            Estimator::PerWavelength(p) => {
+                let mc = match wl {
+                    Wavelengths::Sampled(mc) => Some(mc),
+                    Wavelengths::Fixed => None,
+                };
+                shade_light(
+                    &p.rules,
+                    mc,
+                    brdf,
+                    l.wi_l,
+                    wo,
+                    &scene.lights[l.light],
+                    l.light,
+                    scratch,
+                    counters,
+                )
+            }
+            Estimator::Rgb(rgb) => rgb.to_film(rgb.light(material, l, wo, counters)),
+        }
+    }
+
+    /// The ambient XYZ k_a·L_a of `material` (0, counted as skipped, when there is none).
+    pub fn ambient(&self, material: usize, wl: &Wavelengths, counters: &mut Counters) -> DVec3 {
+        let v = match self {
+            Estimator::Exact(e) => e.pre.ambient[material],
+            Estimator::PerWavelength(p) => match (p.ambient_xyz[material], wl, &p.ambient_spectrum[material])
+            {
+                (Some(a), _, _) => Some(a),
+                (None, Wavelengths::Sampled(mc), Some(a)) => Some(mc.integrate(a)),
+                _ => None,
+            },
+            Estimator::Rgb(rgb) => rgb.ambient(material).map(|a| rgb.to_film(a)),
+        };
+        v.unwrap_or_else(|| {
+            counters.skipped_ambient += 1;
+            DVec3::ZERO
+        })
+    }
+
+    /// What building the estimator cost (`precompute.*`), and for rgb the mode line and D65.
+    pub fn add_precompute_stats(&self, stats: &mut Stats) {
+        match self {
+            Estimator::Exact(e) => stats.precompute += e.pre.stats,
+            Estimator::PerWavelength(p) => {
+                let (tables, nodes) = p.rules.precompute_counts();
+                stats.precompute +=
+                    Precompute { tables, nodes, bytes: nodes * 32, per_wavelength_evaluations: 0 };
+            }
+            Estimator::Rgb(r) => {
+                stats.precompute += Precompute {
+                    tables: r.reductions,
+                    nodes: 0,
+                    bytes: r.reductions * 24,
+                    per_wavelength_evaluations: r.reduction_evaluations,
+                };
+                stats.spectral_mode = RgbData::describe_mode(r.point).to_string();
+                if !r.point && !stats.tables_loaded.iter().any(|t| t == "D65") {
+                    stats.tables_loaded.push("D65".to_string());
+                }
+            }
+        }
+    }
+}
+
+impl PerWavelength {
+    fn new(scene: &Scene, mode: SpectralMode) -> Result<PerWavelength, InputError> {
+        let observer = scene.settings.observer;
+        let rules = LambdaRules::new(mode, &scene.lights, observer)?;
+        let amb_rule = match (&scene.ambient, mode) {
+            (Some(a), SpectralMode::Grid { step }) => {
+                Some(QuadratureRule::grid(step, observer, &a.radiance)?)
+            }
+            (Some(a), SpectralMode::Quadrature { k }) => {
+                Some(QuadratureRule::build(k as usize, observer, &a.radiance)?)
+            }
+            _ => None,
+        };
+        let mut ambient_xyz = Vec::new();
+        let mut ambient_spectrum = Vec::new();
+        for m in &scene.materials {
+            let ka = scene.ambient.as_ref().and(m.ambient_coefficient());
+            ambient_xyz.push(match (&amb_rule, &ka) {
+                (Some(r), Some(ka)) => Some(r.apply(|l| ka.eval(l))),
+                _ => None,
+            });
+            ambient_spectrum.push(match (&scene.ambient, ka) {
+                (Some(a), Some(ka)) => {
+                    Some(Spectrum::Product(std::sync::Arc::new(ka), std::sync::Arc::new(a.radiance.clone())))
+                }
+                _ => None,
+            });
+        }
+        Ok(PerWavelength { rules, ambient_xyz, ambient_spectrum })
+    }
+}
+
+/// XYZ of `f_r(ω_i, ω_o) × S_norm` for material `m` and light shape `shape` with unit geometric
+/// factor, from the declared terms and the plan's precomputed data.
+#[inline]
+fn exact_shade(
+    pre: &Precomputed,
+    m: usize,
+    brdf: &dyn Brdf,
+    wi: Vec3,
+    wo: Vec3,
+    shape: usize,
+    scratch: &mut Vec<f32>,
+    counters: &mut Counters,
+) -> DVec3 {
+    counters.shading.brdf_evaluations += 1;
+    let terms = &pre.terms[m];
+    let mut acc = DVec3::ZERO;
+    brdf.walk_terms(wi, wo, |t, _, w| match &terms[t] {
+        TermData::Xyz(v) => {
+            if w.geometric != 0.0 {
+                acc += v[shape] * w.geometric as f64;
+            }
+        }
+        TermData::Table(tabs) => {
+            if w.geometric != 0.0 {
+                let x = tabs[shape].lookup(w.x);
+                acc += DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w.geometric as f64;
+            }
+        }
+        TermData::Rule(rules) => {
+            let (rule, lanes) = &rules[shape];
+            scratch.resize(lanes.len(), 0.0);
+            brdf.eval_term_lanes(t, wi, wo, lanes, scratch);
+            counters.shading.per_wavelength_evaluations += lanes.len() as u64;
+            for (k, f) in scratch.iter().enumerate() {
+                acc += rule.weights[k] * *f as f64;
+            }
+        }
+    });
+    acc
+}
