@@ -9,7 +9,7 @@ use std::path::Path;
 use glam::{DVec3, Vec3};
 use prism::brdf::ParamValue;
 use prism::colour::image::{DeltaEStats, RgbImageView, image_delta_e};
-use prism::render::rgb::{LANES, Reduction, RgbData, reduce};
+use prism::render::rgb::{LANES, Reduction, RgbData, RgbPlan, reduce};
 use prism::render::{self, RenderOptions, RenderOutput};
 use prism::scene::{self, Scene, SpectralMode};
 use prism::spectrum::metals::Library;
@@ -268,7 +268,7 @@ fn term_path_equals_eval_lanes_for_every_rebuilt_brdf() {
     let mut checked = 0;
     for sc in [&default, &copper] {
         for point in [false, true] {
-            let data = RgbData::new(sc, point).unwrap();
+            let data = RgbData::new(sc, &RgbPlan::new(sc, point)).unwrap();
             for m in 0..sc.materials.len() {
                 let (brdf, terms) = data.material_brdf(m);
                 let mut u = 0.5f64;

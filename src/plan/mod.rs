@@ -18,6 +18,7 @@
 
 pub mod precompute;
 pub mod print;
+pub mod rgb;
 pub mod shadows;
 pub mod sweep;
 pub mod table;
@@ -98,6 +99,8 @@ pub struct Plan {
     pub quadrature_target_de: f64,
     /// Per-λ evaluations spent choosing quadrature node counts.
     pub sweep_per_wavelength_evaluations: u64,
+    /// `rgb`, `rgb:point`: what every spectral input is reduced to, by which of Mitsuba 3's rules.
+    pub rgb: Option<rgb::RgbPlan>,
     /// FNV-1a 64 of the canonical JSON description (hex).
     pub hash: String,
 }
@@ -191,6 +194,10 @@ impl Plan {
             table_tolerance: TABLE_TOLERANCE,
             quadrature_target_de: QUADRATURE_TARGET_DE,
             sweep_per_wavelength_evaluations: sweep_evals,
+            rgb: match mode {
+                SpectralMode::Rgb { point_samples } => Some(rgb::RgbPlan::new(scene, point_samples)),
+                _ => None,
+            },
             hash: String::new(),
         };
         plan.hash = format!("{:016x}", fnv1a(print::to_json(&plan, false).to_string().as_bytes()));

@@ -46,6 +46,9 @@ pub fn to_json(p: &Plan, with_hash: bool) -> Value {
         "table_tolerance_xyz": p.table_tolerance,
         "quadrature_target_delta_e00": p.quadrature_target_de,
     });
+    if let Some(r) = &p.rgb {
+        v["rgb"] = json!({"mode": super::rgb::RgbPlan::describe_mode(r.point), "reductions": r.notes});
+    }
     if with_hash {
         v["hash"] = json!(p.hash);
     }
@@ -132,5 +135,11 @@ pub fn to_text(p: &Plan) -> String {
             mode => format!("all ({mode})"),
         }
     );
+    if let Some(r) = &p.rgb {
+        let _ = writeln!(s, "rgb: {}", super::rgb::RgbPlan::describe_mode(r.point));
+        for n in &r.notes {
+            let _ = writeln!(s, "  {n}");
+        }
+    }
     s
 }

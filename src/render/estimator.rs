@@ -69,12 +69,14 @@ pub enum Estimator {
 impl Estimator {
     /// The estimator of `plan`'s mode for `scene`.
     pub fn new(scene: &Scene, plan: &Plan) -> Result<Estimator, InputError> {
+        if let Some(rgb) = &plan.rgb {
+            return Ok(Estimator::Rgb(RgbData::new(scene, rgb)?));
+        }
         Ok(match plan.mode {
             SpectralMode::Auto => Estimator::Exact(Exact {
                 light_shape: plan.light_shape.clone(),
                 pre: Precomputed::new(plan, scene)?,
             }),
-            SpectralMode::Rgb { point_samples } => Estimator::Rgb(RgbData::new(scene, point_samples)?),
             mode => Estimator::PerWavelength(PerWavelength::new(scene, mode)?),
         })
     }
@@ -184,7 +186,7 @@ impl Estimator {
                     bytes: r.reductions * 24,
                     per_wavelength_evaluations: r.reduction_evaluations,
                 };
-                stats.spectral_mode = RgbData::describe_mode(r.point).to_string();
+                stats.spectral_mode = crate::plan::rgb::RgbPlan::describe_mode(r.point).to_string();
                 if !r.point && !stats.tables_loaded.iter().any(|t| t == "D65") {
                     stats.tables_loaded.push("D65".to_string());
                 }
