@@ -189,7 +189,7 @@ fn emitters_match_mitsuba() {
         let l = load_ok(&wrap(e["xml"].as_str().unwrap()));
         let light = &l.scene.lights[0];
         let from = v3(&e["from"]);
-        let (dir, _, _) = light.incidence(from);
+        let dir = light.sample(from).wi;
         assert!((dir - v3(&e["to_light"])).length() < 2e-6, "{}: {dir}", e["xml"]);
         if let LightKind::Point { position } = light.kind {
             assert!((position - v3(&e["position"])).length() < 1e-9, "{}", e["xml"]);

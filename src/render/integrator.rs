@@ -20,7 +20,7 @@ use super::stats::{Counters, Stats};
 use crate::error::InputError;
 use crate::geometry::{Frame, Hit, Ray, World};
 use crate::plan::Plan;
-use crate::scene::{Filter, LightKind, Scene};
+use crate::scene::{Filter, LightSample, Scene};
 
 /// What one sample returns.
 #[derive(Clone, Copy, Debug, Default)]
@@ -107,8 +107,8 @@ impl<'a> Context<'a> {
         &self.surfaces[object]
     }
 
-    /// Whether light `li` is blocked from `hit` (counting the ray, or its skip).
-    pub(super) fn blocked(&self, hit: &Hit, li: usize, wi: Vec3, counters: &mut Counters) -> bool {
+    /// Whether light `li`, sampled at `hit` as `ls`, is blocked (counting the ray, or its skip).
+    pub(super) fn blocked(&self, hit: &Hit, li: usize, ls: &LightSample, counters: &mut Counters) -> bool {
         if !self.plan.shadows[hit.object as usize][li] {
             if self.scene.settings.shadows {
                 counters.skipped_shadow_rays += 1;
@@ -116,9 +116,9 @@ impl<'a> Context<'a> {
             return false;
         }
         counters.shadow_rays += 1;
-        match self.scene.lights[li].kind {
-            LightKind::Point { position } => self.world.occluded(hit, position.as_vec3()),
-            LightKind::Directional { .. } => self.world.occluded_dir(hit, wi),
+        match ls.p_light {
+            Some(p) => self.world.occluded(hit, p.as_vec3()),
+            None => self.world.occluded_dir(hit, ls.wi.as_vec3()),
         }
     }
 
@@ -139,8 +139,8 @@ impl<'a> Context<'a> {
             return;
         }
         for (li, light) in self.scene.lights.iter().enumerate() {
-            let (wi, scale_att, _dist) = light.incidence(hit.p.as_dvec3());
-            let wi = wi.as_vec3();
+            let ls = light.sample(hit.p.as_dvec3());
+            let wi = ls.wi.as_vec3();
             if hit.ng.dot(wi) <= 0.0 {
                 continue;
             }
@@ -148,10 +148,10 @@ impl<'a> Context<'a> {
             if wi_l.z <= 0.0 {
                 continue;
             }
-            if shadows && self.blocked(hit, li, wi, counters) {
+            if shadows && self.blocked(hit, li, &ls, counters) {
                 continue;
             }
-            lit.push(LitLight { light: li, wi_l, g: scale_att * wi_l.z as f64 });
+            lit.push(LitLight { light: li, wi_l, g: ls.value * wi_l.z as f64 });
         }
     }
 

@@ -172,9 +172,8 @@ pub fn shade(ctx: &Context, hit: &Hit, scratch: &mut Scratch, counters: &mut Cou
                     continue;
                 }
                 if per_pixel && l < nl {
-                    let light = &ctx.scene.lights[l];
-                    let (wi, _, _) = light.incidence(hit.p.as_dvec3());
-                    if ctx.blocked(hit, l, wi.as_vec3(), counters) {
+                    let ls = ctx.scene.lights[l].sample(hit.p.as_dvec3());
+                    if ctx.blocked(hit, l, &ls, counters) {
                         continue;
                     }
                 }

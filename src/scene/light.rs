@@ -217,18 +217,39 @@ impl Light {
         self.scale * self.shape.spectrum.eval(lambda)
     }
 
-    /// Direction toward the light and the λ-independent factor `cosθ_i`-free irradiance scale
-    /// (`scale × f_att(d)`) at `p`, with the distance (∞ for directional lights).
-    pub fn incidence(&self, p: DVec3) -> (DVec3, f64, f64) {
+    /// What the light delivers at `p` (pbrt-v4's `Light::SampleLi`): the direction toward it,
+    /// its distance, the λ-independent irradiance scale at normal incidence `scale × f_att(d)`
+    /// (× the shape S(λ) = E⊥(λ)) and the point a shadow ray aims at.
+    pub fn sample(&self, p: DVec3) -> LightSample {
         match self.kind {
             LightKind::Point { position } => {
                 let v = position - p;
                 let d = v.length();
-                (v / d, self.scale * self.attenuation.factor(d), d)
+                LightSample {
+                    wi: v / d,
+                    distance: d,
+                    value: self.scale * self.attenuation.factor(d),
+                    p_light: Some(position),
+                }
             }
-            LightKind::Directional { direction } => (-direction, self.scale, f64::INFINITY),
+            LightKind::Directional { direction } => {
+                LightSample { wi: -direction, distance: f64::INFINITY, value: self.scale, p_light: None }
+            }
         }
     }
+}
+
+/// What a light delivers to one point (pbrt-v4's `LightLiSample`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// Unit direction from the point toward the light.
+    pub wi: DVec3,
+    /// Distance to the light (∞ for a light at infinity).
+    pub distance: f64,
+    /// λ-independent irradiance scale at normal incidence, `scale × f_att(d)`.
+    pub value: f64,
+    /// The point on the light a shadow ray ends at; `None`: along `wi` to infinity.
+    pub p_light: Option<DVec3>,
 }
 
 #[cfg(test)]

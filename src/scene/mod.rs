@@ -18,7 +18,7 @@ use std::sync::Arc;
 use glam::DVec3;
 
 pub use camera::{Camera, Projection};
-pub use light::{Attenuation, Light, LightKind, LightShape};
+pub use light::{Attenuation, Light, LightKind, LightSample, LightShape};
 
 use crate::brdf::Brdf;
 use crate::colour::Observer;
