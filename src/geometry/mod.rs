@@ -25,6 +25,7 @@
 //! World units are whatever the scene uses; a ray's `t` is in units of its direction's length.
 
 mod bvh;
+pub mod canonical;
 mod frame;
 mod hit;
 mod interp;

@@ -18,6 +18,7 @@
 
 use glam::{DMat4, DVec3};
 
+use crate::geometry::canonical::{CUBE_CORNERS, RECTANGLE_CORNERS, disk_polygon};
 use crate::scene::{LightKind, Scene, ShapeDesc};
 
 /// World-space extent of an object.
@@ -64,36 +65,9 @@ pub fn object_bounds(scene: &Scene, i: usize) -> (Bounds, bool) {
             let n = m.inverse().transpose().transform_vector3(*normal).normalize();
             (Bounds::Plane { p, n }, false)
         }
-        ShapeDesc::Rectangle => {
-            let corners = [
-                DVec3::new(-1.0, -1.0, 0.0),
-                DVec3::new(1.0, -1.0, 0.0),
-                DVec3::new(1.0, 1.0, 0.0),
-                DVec3::new(-1.0, 1.0, 0.0),
-            ];
-            (transformed_points(m, &corners), false)
-        }
-        ShapeDesc::Disk => {
-            let rim: Vec<DVec3> = (0..64)
-                .map(|k| {
-                    let a = k as f64 * std::f64::consts::TAU / 64.0;
-                    DVec3::new(a.cos(), a.sin(), 0.0) / (std::f64::consts::PI / 64.0).cos()
-                })
-                .collect();
-            (transformed_points(m, &rim), false)
-        }
-        ShapeDesc::Cube => {
-            let corners: Vec<DVec3> = (0..8)
-                .map(|k| {
-                    DVec3::new(
-                        if k & 1 == 0 { -1.0 } else { 1.0 },
-                        if k & 2 == 0 { -1.0 } else { 1.0 },
-                        if k & 4 == 0 { -1.0 } else { 1.0 },
-                    )
-                })
-                .collect();
-            (transformed_points(m, &corners), o.flip_normals)
-        }
+        ShapeDesc::Rectangle => (transformed_points(m, &RECTANGLE_CORNERS), false),
+        ShapeDesc::Disk => (transformed_points(m, &disk_polygon(64)), false),
+        ShapeDesc::Cube => (transformed_points(m, &CUBE_CORNERS), o.flip_normals),
         ShapeDesc::MeshFile { .. } => (Bounds::Unbounded, true),
     }
 }

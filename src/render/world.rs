@@ -8,6 +8,7 @@
 use glam::{DMat4, DQuat, DVec3, Vec3};
 
 use crate::error::{Error, InputError};
+use crate::geometry::canonical::cube_mesh;
 use crate::geometry::{
     AnalyticShape, Shape, ShapeKind, Transform, TriangleMesh, World, load_obj, load_ply, uv_sphere,
 };
@@ -17,23 +18,6 @@ use crate::scene::{MeshNormals, Object, Scene, ShapeDesc};
 /// through `point` with unit `normal`.
 fn plane_frame(point: DVec3, normal: DVec3) -> DMat4 {
     DMat4::from_rotation_translation(DQuat::from_rotation_arc(DVec3::Z, normal.normalize()), point)
-}
-
-/// Mitsuba's `cube`: [−1, 1]³, faces wound counter-clockwise seen from outside.
-pub fn cube_mesh() -> Result<TriangleMesh, InputError> {
-    let p: Vec<Vec3> = (0..8)
-        .map(|k| {
-            Vec3::new(
-                if k & 1 == 0 { -1.0 } else { 1.0 },
-                if k & 2 == 0 { -1.0 } else { 1.0 },
-                if k & 4 == 0 { -1.0 } else { 1.0 },
-            )
-        })
-        .collect();
-    // each face as a quad (a, b, c, d) counter-clockwise from outside
-    let quads = [[0, 4, 6, 2], [1, 3, 7, 5], [0, 1, 5, 4], [2, 6, 7, 3], [0, 2, 3, 1], [4, 5, 7, 6]];
-    let tris = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
-    TriangleMesh::new("cube", p, None, None, tris)
 }
 
 fn mesh_of(scene: &Scene, o: &Object) -> Result<Option<TriangleMesh>, Error> {
