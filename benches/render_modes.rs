@@ -1,4 +1,4 @@
-//! Render time of the default scene at 512² per spectral mode (issue [3/14]), with the error of
+//! Render time of the default scene at 512² per spectral mode, with the error of
 //! each mode against same-samples `grid:1` (conventions §5). Prints a table.
 //!
 //! `cargo bench --bench render_modes [-- --size 512 --spp 4 --runs 3]`

@@ -1,4 +1,4 @@
-//! Independent oracles for the microfacet models of room h3 ([2/14]):
+//! Independent oracles for the microfacet models:
 //! * Mitsuba 3 itself (`tools/mitsuba/brdf_values.py` → `tests/fixtures/brdf/mitsuba_microfacet.json`):
 //!   `roughconductor` (= `cook-torrance` preset=mitsuba), `roughplastic`, `plastic` (its diffuse part);
 //! * separately written Python f64 implementations (`tools/oracles/*.py` →
@@ -44,7 +44,7 @@ fn param_list(params: &Value, skip: &[&str]) -> Vec<(String, ParamValue)> {
 }
 
 /// A conductor Fresnel with constant n, k written for this test (Born & Wolf, complex Snell):
-/// [4/14] supplies the production one; this shows the `OfScalar` hook is all it needs.
+/// `brdf::conductor` supplies the production one; this shows the `OfScalar` hook is all it needs.
 #[derive(Debug)]
 struct TestConductor {
     n: f64,

@@ -1,4 +1,4 @@
-//! Conductor Fresnel accuracy (issue [4/14]):
+//! Conductor Fresnel accuracy:
 //! * f64: the complex-arithmetic form and the real a²+b² form agree to 1e-12·R + 1e-15, and
 //!   normal incidence is ((n−1)² + k²)/((n+1)² + k²);
 //! * f32 vs f64: |ΔR| ≤ 1e-5·R + 2e-7 over n ∈ [0.01, 100], k ∈ [0, 1000], cosθ from 0 to 1

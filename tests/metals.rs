@@ -1,4 +1,4 @@
-//! The metal library against colour-science (issue [4/14]).
+//! The metal library against colour-science.
 //!
 //! `tests/fixtures/metals/metal_colour.json` is made by `tools/fixtures/metal_fixtures.py` from the
 //! raw n,k CSVs (n and k linear in λ, end values held) with colour-science 0.4.7. Here prism

@@ -1,4 +1,4 @@
-//! The render plan (issue [6/14]): what it factors out, what it skips, and that `auto` equals
+//! The render plan: what it factors out, what it skips, and that `auto` equals
 //! same-samples `grid:1` to the plan's stated bound.
 
 use std::sync::Arc;

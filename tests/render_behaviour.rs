@@ -1,4 +1,4 @@
-//! Orientation, determinism and shadow robustness of `prism render` (issue [3/14]).
+//! Orientation, determinism and shadow robustness of `prism render`.
 
 use glam::DVec3;
 use prism::render::{self, RenderOptions};

@@ -1,4 +1,4 @@
-//! The renderer against closed forms (issue [3/14]): a Lambertian plane under one point light
+//! The renderer against closed forms: a Lambertian plane under one point light
 //! gives L(λ) = ρ(λ)/π · I(λ) cosθ f_att(d), per λ and in XYZ to 1e-5 relative, for each light
 //! unit and attenuation mode; ambient adds exactly k_a·L_a; a light below the geometric normal
 //! adds 0. Pixel centres (1 spp) are compared with the f64 value at the hit point.

@@ -1,4 +1,4 @@
-//! The `rgb` comparison mode (issue [6/14]): Mitsuba 3 `scalar_rgb`'s reductions of spectral
+//! The `rgb` comparison mode: Mitsuba 3 `scalar_rgb`'s reductions of spectral
 //! inputs, closed-form Lambert renders in `rgb` and `rgb:point`, the RGB-vs-spectral gap on the
 //! default scene, and a copper scene against Mitsuba 3.9.1 `scalar_rgb` itself
 //! (`tests/fixtures/mitsuba/rgb_copper.*`, made by `tools/mitsuba/rgb_copper.py`).

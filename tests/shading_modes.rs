@@ -1,4 +1,4 @@
-//! The lecture's shading modes (issue [5/14]): Gouraud converges to Phong as the tessellation
+//! The lecture's shading modes: Gouraud converges to Phong as the tessellation
 //! is refined, flat shading is constant per face, Gouraud equals the vertex values at vertices.
 
 use std::collections::HashMap;

@@ -63,7 +63,7 @@ pub enum CtFresnel {
     Dielectric(f64),
     /// Schlick with a (spectral) F0: two spectrum terms.
     Schlick(Spectrum),
-    /// Any spectral function of cosθ_d (dispersive dielectric, conductor Fresnel of [4/14]).
+    /// Any spectral function of cosθ_d (dispersive dielectric, the exact conductor Fresnel of `brdf::conductor`).
     Spectral(Arc<dyn ScalarSpectral>),
 }
 

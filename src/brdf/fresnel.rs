@@ -1,6 +1,6 @@
 //! Fresnel reflectance for microfacet models: the exact unpolarised dielectric formula, Cook &
 //! Torrance's printed form of it, Schlick's approximation, and spectral wrappers
-//! ([`ScalarSpectral`] of x = cosθ_d) for a dispersive η. Conductor Fresnel arrives with [4/14].
+//! ([`ScalarSpectral`] of x = cosθ_d) for a dispersive η. The exact conductor Fresnel is `brdf::conductor`.
 //!
 //! Exact dielectric (Born & Wolf, *Principles of Optics*, §1.5), relative index η = n_t/n_i,
 //! c = cosθ_i, Snell sin²θ_t = (1 − c²)/η²:

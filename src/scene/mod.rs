@@ -37,7 +37,7 @@ pub enum Filter {
 /// How wavelength is integrated for each pixel sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SpectralMode {
-    /// The render plan decides per term (issue [6/14]); the default.
+    /// The render plan decides per term (docs/architecture.md, "The plan"); the default.
     Auto,
     /// Deterministic grid every `step` nm (1, 2, 5, 10, 20); `grid:1` is the exact target.
     Grid { step: u32 },

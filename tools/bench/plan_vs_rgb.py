@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The numbers of issue [6/14] (conventions §5), in one run of one script on one machine.
+"""The numbers of the rgb-mode comparison (conventions §5), in one run of one script on one machine.
 
 For the default scene (scenes/default.toml) and the copper scene
 (tests/fixtures/mitsuba/rgb_copper.toml), at --res x --res pixels and the scene's spp (or --spp):

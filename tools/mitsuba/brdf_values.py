@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Mitsuba 3 oracle values for prism's microfacet models (room h3 of issue [2/14]).
+"""Mitsuba 3 oracle values for prism's microfacet models.
 
 Writes tests/fixtures/brdf/mitsuba_microfacet.json: f_r = mi.BSDF.eval(ctx, si, wo) / cos(theta_light)
 for `roughconductor`, `roughplastic` and `plastic` (its non-delta part) at fixed direction pairs.

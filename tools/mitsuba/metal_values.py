@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Mitsuba 3 oracle values for prism's spectral conductor Cook-Torrance (issue [4/14], room h4).
+"""Mitsuba 3 oracle values for prism's spectral conductor Cook-Torrance.
 
 Writes tests/fixtures/metals/mitsuba_roughconductor.json: f_r = mi.BSDF.eval(ctx, si, wo) / cos(theta_light)
 for `roughconductor` with Mitsuba's measured `material="Cu"` (= prism `Cu:mitsuba`) and

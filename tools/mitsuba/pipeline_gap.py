@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """How far Mitsuba 3's colour pipeline sits from prism's exact target, for the spectra of the
-Mitsuba fixtures (issue [10/14]): the part of prism-vs-Mitsuba differences that no renderer
+Mitsuba fixtures: the part of prism-vs-Mitsuba differences that no renderer
 fix removes.
 
 Mitsuba 3 (include/mitsuba/core/spectrum.h, 3.9.1): a pixel's XYZ is the Monte Carlo estimate

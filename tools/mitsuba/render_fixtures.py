@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Mitsuba 3 reference renders for prism's Mitsuba-scene fixtures (issue [10/14], room h6).
+"""Mitsuba 3 reference renders for prism's Mitsuba-scene fixtures.
 
 For every `tests/fixtures/mitsuba/<name>.xml` this renders `<name>.exr` (linear sRGB, float32,
 the scene's own box filter) with Mitsuba 3 and records in `references.json` what was run and how

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Mitsuba 3 `scalar_rgb` reference for prism's `rgb` spectral mode (issue [6/14], room h7).
+"""Mitsuba 3 `scalar_rgb` reference for prism's `rgb` spectral mode.
 
 Writes, under tests/fixtures/mitsuba/:
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""prism `--spectral rgb` against Mitsuba 3.9.1 `scalar_rgb` on the Mitsuba fixtures (issue [6/14]).
+"""prism `--spectral rgb` against Mitsuba 3.9.1 `scalar_rgb` on the Mitsuba fixtures.
 
 Every `tests/fixtures/mitsuba/<name>.xml` given (default: all) is rendered by Mitsuba in
 `scalar_rgb` at --mi-spp samples per pixel and by prism through its Mitsuba reader at --spp, in

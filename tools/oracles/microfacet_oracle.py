@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Separately written f64 reference implementations of prism's microfacet models (room h3, [2/14]):
+"""Separately written f64 reference implementations of prism's microfacet models:
 cook-torrance (every variant), torrance-sparrow, blinn, plastic, roughplastic.
 
 Written from the papers (formulas in each function's docstring), not from prism's Rust code.
