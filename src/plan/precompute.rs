@@ -10,6 +10,7 @@ use glam::DVec3;
 use super::table::XyzTable;
 use super::{Plan, TermHow};
 use crate::brdf::SpectralFactor;
+use crate::error::{Error, InputError};
 use crate::scene::Scene;
 use crate::spectrum::quadrature::QuadratureRule;
 use crate::spectrum::{LAMBDA_MIN, N_1NM, Spectrum};
@@ -69,8 +70,9 @@ fn xyz_1nm(s: &Spectrum, shape_1nm: &[f64], observer: crate::colour::Observer) -
 
 impl Precomputed {
     /// Build what `plan` asks for (only meaningful for `auto`).
-    pub fn new(plan: &Plan, scene: &Scene) -> Result<Precomputed, crate::error::InputError> {
+    pub fn new(plan: &Plan, scene: &Scene) -> Result<Precomputed, Error> {
         let observer = plan.observer;
+        let input = |e: InputError| Error::Input(e.in_file(scene.source.clone()));
         let shape_values: Vec<&[f64]> =
             plan.shapes.iter().map(|s| scene.lights[s.lights[0]].shape.values_1nm.as_slice()).collect();
         let mut stats = Precompute {
@@ -107,9 +109,9 @@ impl Precomputed {
                         for s in &plan.shapes {
                             let shape = &scene.lights[s.lights[0]].shape.spectrum;
                             let r = if *k >= N_1NM {
-                                QuadratureRule::grid(1, observer, shape)?
+                                QuadratureRule::grid(1, observer, shape).map_err(input)?
                             } else {
-                                QuadratureRule::build(*k, observer, shape)?
+                                QuadratureRule::build(*k, observer, shape).map_err(input)?
                             };
                             stats.tables += 1;
                             stats.nodes += r.nodes.len() as u64;
@@ -120,8 +122,8 @@ impl Precomputed {
                         TermData::Rule(rules)
                     }
                     (how, _) => {
-                        return Err(crate::error::InputError::msg(format!(
-                            "internal: plan term {} of {} is {how:?} but the model declares otherwise",
+                        return Err(Error::Internal(format!(
+                            "plan term {} of {} is {how:?} but the model declares otherwise",
                             tp.name, mp.name
                         )));
                     }

@@ -21,7 +21,7 @@ use super::sampler::{dim, hash, uniform};
 use super::spectral::{LambdaRules, McLambdas, Scratch, shade_light};
 use super::stats::{Counters, Stats};
 use crate::brdf::Brdf;
-use crate::error::InputError;
+use crate::error::{Error, InputError};
 use crate::plan::precompute::TermData;
 use crate::plan::{Plan, Precompute, Precomputed};
 use crate::scene::{Scene, SpectralMode};
@@ -68,22 +68,22 @@ pub enum Estimator {
 
 impl Estimator {
     /// The estimator of `plan`'s mode for `scene`.
-    pub fn new(scene: &Scene, plan: &Plan) -> Result<Estimator, InputError> {
+    pub fn new(scene: &Scene, plan: &Plan) -> Result<Estimator, Error> {
         if let Some(rgb) = &plan.rgb {
-            return Ok(Estimator::Rgb(RgbData::new(scene, rgb)?));
+            return Ok(Estimator::Rgb(RgbData::new(scene, rgb).map_err(|e| input(scene, e))?));
         }
         Ok(match plan.mode {
             SpectralMode::Auto => Estimator::Exact(Exact {
                 light_shape: plan.light_shape.clone(),
                 pre: Precomputed::new(plan, scene)?,
             }),
-            mode => Estimator::PerWavelength(PerWavelength::new(scene, mode)?),
+            mode => Estimator::PerWavelength(PerWavelength::new(scene, mode).map_err(|e| input(scene, e))?),
         })
     }
 
     /// The exact (`auto`) estimator of `scene`, with its own plan: what flat faces and Gouraud
     /// vertices use under a Monte Carlo mode (their cached values must not carry noise).
-    pub fn exact_for(scene: &Scene) -> Result<Estimator, InputError> {
+    pub fn exact_for(scene: &Scene) -> Result<Estimator, Error> {
         Estimator::new(scene, &Plan::build_for(scene, SpectralMode::Auto))
     }
 
@@ -193,6 +193,11 @@ impl Estimator {
             }
         }
     }
+}
+
+/// An input error located in the scene file.
+fn input(scene: &Scene, e: InputError) -> Error {
+    Error::Input(e.in_file(scene.source.clone()))
 }
 
 impl PerWavelength {

@@ -17,7 +17,7 @@ use super::sampler::pixel_position;
 use super::shading::Surface;
 use super::spectral::Scratch;
 use super::stats::{Counters, Stats};
-use crate::error::InputError;
+use crate::error::Error;
 use crate::geometry::{Frame, Hit, Ray, World};
 use crate::plan::Plan;
 use crate::scene::{Filter, LightSample, Scene};
@@ -57,7 +57,7 @@ pub struct Context<'a> {
 }
 
 impl<'a> Context<'a> {
-    pub fn new(scene: &'a Scene, world: &'a World, plan: &'a Plan) -> Result<Context<'a>, InputError> {
+    pub fn new(scene: &'a Scene, world: &'a World, plan: &'a Plan) -> Result<Context<'a>, Error> {
         let estimator = Estimator::new(scene, plan)?;
         let surfaces = Surface::for_scene(scene, world);
         let needs_exact_vertices =

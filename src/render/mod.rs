@@ -116,8 +116,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderOutput, Error
     stats.sphere_tessellation_segments = plan.sphere_segments.unwrap_or(0);
 
     let t = Instant::now();
-    let ctx = integrator::Context::new(scene, &world, &plan)
-        .map_err(|e| Error::Input(e.in_file(scene.source.clone())))?;
+    let ctx = integrator::Context::new(scene, &world, &plan)?;
     stats.seconds.precompute = t.elapsed().as_secs_f64() + (t_world - stats.seconds.bvh).max(0.0);
     ctx.fill_precompute_stats(&mut stats);
 
