@@ -8,23 +8,8 @@
 
 use glam::DVec3;
 
-use super::observer::{Cmf, Observer};
 use crate::spectrum::Spectrum;
-
-/// Σ_λ f(λ)·cmf(λ) over the 1 nm grid 360..=830 (no normalisation).
-pub fn cmf_sum(observer: Observer, mut f: impl FnMut(f64) -> f64) -> DVec3 {
-    let cmf = observer.cmf();
-    let mut acc = DVec3::ZERO;
-    for (i, c) in cmf.xyz.iter().enumerate() {
-        acc += *c * f(Cmf::lambda(i));
-    }
-    acc
-}
-
-/// Radiance → XYZ with Y(constant 1) = 1: the render convention.
-pub fn radiance_to_xyz(observer: Observer, f: impl FnMut(f64) -> f64) -> DVec3 {
-    cmf_sum(observer, f) / observer.cmf().y_sum
-}
+pub use crate::spectrum::observer::{Observer, cmf_sum, radiance_to_xyz};
 
 /// Emissive colorimetry on the 0–100 scale: `k = 100/Σȳ` (equal energy → Y = 100).
 pub fn emissive_xyz(observer: Observer, s: &Spectrum) -> DVec3 {

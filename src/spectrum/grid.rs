@@ -23,8 +23,8 @@ use glam::DVec3;
 
 use super::quadrature::{QuadratureRule, RuleKind, channel_measure};
 use super::{LAMBDA_MAX, LAMBDA_MIN, N_1NM, Spectrum};
-use crate::colour::{Cmf, Observer};
 use crate::error::InputError;
+use crate::spectrum::observer::{Cmf, Observer};
 
 /// The grid steps prism offers by name (`grid:1`, …, `grid:20`).
 pub const GRID_STEPS: [u32; 5] = [1, 2, 5, 10, 20];
@@ -114,7 +114,7 @@ pub fn continuous_xyz(observer: Observer, factors: &[&Spectrum]) -> Result<DVec3
 
 /// The exact target for the same product: `Σ_{λ=360}^{830} Π factors(λ) c̄(λ) / Σȳ` (`grid:1`).
 pub fn sum_1nm_xyz(observer: Observer, factors: &[&Spectrum]) -> DVec3 {
-    crate::colour::radiance_to_xyz(observer, |l| factors.iter().map(|f| f.eval(l)).product())
+    crate::spectrum::observer::radiance_to_xyz(observer, |l| factors.iter().map(|f| f.eval(l)).product())
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ pub mod blackbody;
 pub mod data;
 pub mod grid;
 pub mod metals;
+pub mod observer;
 pub mod quadrature;
 pub mod rgb2spec;
 pub mod sampled;

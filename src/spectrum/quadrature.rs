@@ -27,8 +27,8 @@
 use glam::DVec3;
 
 use super::{LAMBDA_MIN, N_1NM, SampledWavelengths, Spectrum};
-use crate::colour::{Cmf, Observer};
 use crate::error::InputError;
+use crate::spectrum::observer::{Cmf, Observer};
 
 /// Centre of the normalised variable t = (λ − T_CENTER)/T_HALF, nm.
 pub const T_CENTER: f64 = 595.0;

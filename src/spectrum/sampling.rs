@@ -24,7 +24,7 @@
 use glam::DVec3;
 
 use super::{LAMBDA_MAX, LAMBDA_MIN, SampledSpectrum, SampledWavelengths};
-use crate::colour::Cmf;
+use crate::spectrum::observer::Cmf;
 
 /// Width of the visible range, nm.
 pub const LAMBDA_RANGE: f64 = LAMBDA_MAX - LAMBDA_MIN;

@@ -15,9 +15,9 @@ use glam::{DMat3, DVec3};
 
 use super::{RgbSigmoidPolynomial, U_CENTER, U_HALF};
 use crate::colour::srgb::XYZ_TO_SRGB;
-use crate::colour::{Cmf, Observer};
 use crate::spectrum::N_1NM;
 use crate::spectrum::data::illuminant;
+use crate::spectrum::observer::{Cmf, Observer};
 
 /// The fit's fixed data: the 1 nm points and their XYZ weights under D65.
 #[derive(Clone, Debug)]

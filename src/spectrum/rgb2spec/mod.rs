@@ -182,7 +182,11 @@ impl RgbIlluminant {
     pub fn new(rgb: [f64; 3]) -> Result<Self, InputError> {
         let rgb = RgbUnbounded::new(rgb)?;
         let illuminant = crate::spectrum::data::illuminant("D65")?;
-        let n = crate::colour::radiance_to_xyz(crate::colour::Observer::Cie1931_2, |l| illuminant.eval(l)).y;
+        let n =
+            crate::spectrum::observer::radiance_to_xyz(crate::spectrum::observer::Observer::Cie1931_2, |l| {
+                illuminant.eval(l)
+            })
+            .y;
         Ok(RgbIlluminant { rgb, illuminant, inv_norm: 1.0 / n })
     }
 

@@ -4,9 +4,9 @@ use std::sync::OnceLock;
 
 use glam::DVec3;
 
+use super::data::{CMF_1931_2, CMF_1964_10, Embedded, parse_embedded};
+use super::{LAMBDA_MIN, N_1NM};
 use crate::error::InputError;
-use crate::spectrum::data::{CMF_1931_2, CMF_1964_10, Embedded, parse_embedded};
-use crate::spectrum::{LAMBDA_MIN, N_1NM};
 
 /// A CIE standard observer.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -88,6 +88,21 @@ impl Cmf {
         let f = t - i as f64;
         self.xyz[i] * (1.0 - f) + self.xyz[i + 1] * f
     }
+}
+
+/// Σ_λ f(λ)·cmf(λ) over the 1 nm grid 360..=830 (no normalisation).
+pub fn cmf_sum(observer: Observer, mut f: impl FnMut(f64) -> f64) -> DVec3 {
+    let cmf = observer.cmf();
+    let mut acc = DVec3::ZERO;
+    for (i, c) in cmf.xyz.iter().enumerate() {
+        acc += *c * f(Cmf::lambda(i));
+    }
+    acc
+}
+
+/// Radiance → XYZ with Y(constant 1) = 1: the render convention.
+pub fn radiance_to_xyz(observer: Observer, f: impl FnMut(f64) -> f64) -> DVec3 {
+    cmf_sum(observer, f) / observer.cmf().y_sum
 }
 
 #[cfg(test)]
