@@ -22,11 +22,13 @@
 //! formula, independently of `term_weights`.
 
 pub mod albedo;
+pub mod ashikhmin_shirley;
 pub mod blinn;
 pub mod blinn_phong;
 pub mod conductor;
 pub mod cook_torrance;
 pub mod fresnel;
+pub mod lafortune;
 pub mod lambert;
 pub mod metal_params;
 pub mod microfacet;
@@ -35,6 +37,7 @@ pub mod plastic;
 pub mod registry;
 pub mod roughplastic;
 pub mod schlick;
+pub mod strauss;
 pub mod torrance_sparrow;
 
 use std::fmt::Debug;

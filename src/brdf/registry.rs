@@ -323,6 +323,9 @@ pub fn models() -> &'static [ModelInfo] {
         super::schlick::INFO,
         super::plastic::INFO,
         super::roughplastic::INFO,
+        super::ashikhmin_shirley::INFO,
+        super::lafortune::INFO,
+        super::strauss::INFO,
     ];
     MODELS
 }
