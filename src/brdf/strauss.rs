@@ -254,12 +254,13 @@ mod tests {
         //   j = F G G = 0.0591811,  r_j = 0.125 + 0.225 j = 0.1383158
         //   C_s = 1 + 0.5 (1 − F)(0.8 − 1) = 0.9059270
         //   Q_s = 1⁶ · r_j · C_s = 0.1253040,  Q_d = cos60° · 0.75 · 0.875 · 0.8 = 0.2625
-        //   f_r = (Q_d + Q_s)/(π cos60°) = 0.3878040/1.5707963 = 0.2468853
+        //   f_r = (Q_d + Q_s)/(π cos60°) = 0.3878040/1.5707963 = 0.2468837
+        //   (tools/oracles/strauss_oracle.py, 30 digits: 0.24688367)
         let b = model(0.8, 0.5, 0.5, 0.0);
         let wi = direction_deg(60.0, 0.0);
         let wo = reflect(wi);
         let got = b.eval_one(wi, wo, 550.0) as f64;
-        assert!((got - 0.2468853).abs() < 2e-6, "{got}");
+        assert!((got - 0.2468837).abs() < 1e-6, "{got}");
         // 10° off the mirror: the lobe (cos 10°)^6 scales Q_s only (x_o = 70/90 changes G a little)
         let wo = direction_deg(70.0, 180.0);
         let xo = 70.0 / 90.0;
