@@ -1,6 +1,7 @@
 //! `cargo bench --bench brdf_eval`: evaluations per second of every registered BRDF model (with
 //! its default parameters; `cook-torrance` also as a conductor (Cu), in Mitsuba's preset, with
-//! Walter's GGX and with the paper's slope mixture + Schlick) for N = 4, 8 and 16 wavelengths per
+//! Walter's GGX and with the paper's slope mixture + Schlick; Ashikhmin-Shirley, Lafortune and
+//! Strauss in their non-default variants) for N = 4, 8 and 16 wavelengths per
 //! call, and the construction time of `roughplastic` (its coating tables). One "evaluation" is one `eval_lanes` call (one direction pair, N
 //! wavelengths); the λ-rate is N times it. Median of 7 timed passes over 4096 random direction
 //! pairs in the upper hemisphere after a warm-up pass, one thread. New models appear here
@@ -13,6 +14,7 @@ use std::time::Instant;
 use glam::Vec3;
 use prism::brdf::{Brdf, ParamValue, lookup, metal_params, models};
 use prism::spectrum::metals::Library;
+use prism::spectrum::{OutOfRange, Spectrum, Tabulated};
 
 fn pairs(n: usize) -> Vec<(Vec3, Vec3)> {
     let mut s = 0x9E37_79B9_7F4A_7C15u64;
@@ -47,6 +49,9 @@ fn rate<const N: usize>(m: &dyn Brdf, pairs: &[(Vec3, Vec3)]) -> f64 {
     runs[runs.len() / 2]
 }
 
+/// (row name, model id, parameters).
+type Variant = (&'static str, &'static str, Vec<(&'static str, ParamValue)>);
+
 fn main() {
     let lib = Library::new();
     let p = pairs(4096);
@@ -72,6 +77,39 @@ fn main() {
         if let Ok(b) = metal_params::instantiate(ct, text(kv), &lib, None) {
             list.push((name.into(), b));
         }
+    }
+    // non-default variants of Ashikhmin-Shirley, Lafortune and Strauss
+    let num = ParamValue::Float;
+    let ramp = |a: f64, b: f64| {
+        ParamValue::Spectrum(Spectrum::tabulated(
+            Tabulated::new(vec![400.0, 700.0], vec![a, b], OutOfRange::Clamp).expect("two knots"),
+        ))
+    };
+    let retro =
+        [("lobe2_cx", num(0.9)), ("lobe2_cy", num(0.9)), ("lobe2_cz", num(0.9)), ("lobe2_rho", num(0.5))];
+    let variants: Vec<Variant> = vec![
+        (
+            "ashikhmin-shirley fresnel=conductor(Cu)",
+            "ashikhmin-shirley",
+            vec![("fresnel", ParamValue::Text("conductor".into()))],
+        ),
+        (
+            "ashikhmin-shirley nu=10 nv=1000 rs(λ)",
+            "ashikhmin-shirley",
+            vec![("nu", num(10.0)), ("nv", num(1000.0)), ("rs", ramp(0.05, 0.4))],
+        ),
+        ("lafortune 2 lobes, scalar n", "lafortune", retro.to_vec()),
+        (
+            "lafortune 2 lobes, n(λ) (λ inside)",
+            "lafortune",
+            [retro.to_vec(), vec![("lobe1_n", ramp(10.0, 200.0))]].concat(),
+        ),
+        ("strauss metal m=1 s=0.8", "strauss", vec![("metalness", num(1.0)), ("smoothness", num(0.8))]),
+    ];
+    for (name, id, kv) in variants {
+        let given = kv.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+        let b = metal_params::instantiate(lookup(id).unwrap(), given, &lib, None).expect("variant builds");
+        list.push((name.into(), b));
     }
     println!(
         "evaluations per second (one direction pair, N wavelengths each), median of 7 passes over 4096 pairs"

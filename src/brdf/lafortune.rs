@@ -253,11 +253,20 @@ impl Brdf for Lafortune {
             return;
         }
         let (u, v) = unit_pair(wi, wo);
+        // the power once per lobe when its exponent is a number, per wavelength otherwise
+        let mut base = [(0.0f64, None::<f64>); MAX_LOBES];
+        for (b, lobe) in base.iter_mut().zip(&self.lobes) {
+            let x = lobe.base(u, v);
+            *b = (x, lobe.n_constant.map(|n| lobe_power(x, n)));
+        }
         for (o, &l) in out.iter_mut().zip(lambda) {
             let l = l as f64;
             let mut f = self.rho_d.as_ref().map_or(0.0, |d| d.eval(l) / PI);
-            for lobe in &self.lobes {
-                f += lobe.rho.eval(l) * lobe_power(lobe.base(u, v), lobe.n.eval(l));
+            for (lobe, &(x, p)) in self.lobes.iter().zip(&base) {
+                let p = p.unwrap_or_else(|| lobe_power(x, lobe.n.eval(l)));
+                if p > 0.0 {
+                    f += lobe.rho.eval(l) * p;
+                }
             }
             *o = f as f32;
         }
