@@ -86,6 +86,15 @@ fn lafortune_plan_is_separable_with_scalar_exponents_and_quadrature_with_spectra
     assert_eq!(terms[2].1, TermHow::Separable, "lobe2 keeps its scalar exponent");
     let out = render::render(&spectral, &RenderOptions::default()).unwrap();
     assert!(out.stats.shading.per_wavelength_evaluations > 0);
+    // the node count follows the lobe's λ dependence: n from 10 to 200 needs the whole 1 nm
+    // grid to meet the ΔE target, n from 18 to 22 a handful of nodes
+    let mild = parse(&lobes.replace("lobe1_n = 40", "lobe1_n = \"400:18, 700:22\""));
+    let (TermHow::Quadrature { k: steep_k, .. }, TermHow::Quadrature { k: mild_k, .. }) =
+        (terms[1].1.clone(), ball_terms(&mild)[1].1.clone())
+    else {
+        panic!("lobe1 is not integrated by quadrature")
+    };
+    assert!(mild_k < 16 && steep_k > mild_k, "steep {steep_k}, mild {mild_k} nodes");
 
     // and `prism plan` says so
     let path = tmp("lafortune.toml");
