@@ -37,11 +37,13 @@
 //!   spectrum, so the two agree exactly.
 //!
 //! Claims: reciprocal (ĥ, k·ĥ, max(μ_i, μ_o) and the diffuse product are symmetric). Energy
-//! conservation is claimed when `max_λ (R_s + R_d (1 − R_s)) ≤ 1` for the Schlick form; the
-//! directional albedo measured with [`super::albedo`] stays below 1 there for all n ∈ [0, 10⁷]
-//! and θ_i ≤ 89.9° (see `tests/brdf/models/ashikhmin_shirley.rs`), the paper's "the specular
-//! term with max(μ_i, μ_o) conserves energy" made checkable. With `conductor` it is claimed too
-//! (F ≤ 1 and R_d (1 − F(1)) ≤ 1 − F(1)).
+//! conservation is claimed for every parameter in range: the split gives the diffuse part at
+//! most (1 − R_s) R_d ≤ 1 − R_s of the light (`R_s + R_d (1 − R_s) = 1 − (1 − R_s)(1 − R_d)`), and
+//! the specular albedo with F ≡ 1 stays ≤ 1 (the paper's max(μ_i, μ_o) denominator); measured
+//! with [`super::albedo`] over the property draws, n ∈ [0.1, 10⁷] and θ_i up to 89.9° (largest
+//! 1.000000 at n = 10⁷, normal incidence; `tests/brdf/models/ashikhmin_shirley.rs`). With
+//! `conductor` F ≤ 1 and R_d (1 − F(1)) ≤ 1 − F(1) likewise; the code still checks
+//! `max_λ (R_s + R_d (1 − R_s)) ≤ 1` in case the ranges are ever widened.
 //!
 //! Numerics: ĥ's angles come from [`half_angles`] (f64, normalised inputs). The exponent is
 //! written `n_u cos²φ_h + n_v sin²φ_h` (the same ratio without the 1 − (n·ĥ)² division that

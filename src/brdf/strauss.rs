@@ -83,9 +83,15 @@ pub const INFO: ModelInfo = ModelInfo {
             0.0,
             "1",
             (0.0, 1.0),
-            "m: 1 tints the highlight with C and removes diffuse",
+            "m: tints the highlight with C; the diffuse part scales with d = 1 − m s",
         ),
-        ParamSpec::float("transparency", 0.0, "1", (0.0, 1.0), "t: the reflected parts scale with (1 − t)"),
+        ParamSpec::float(
+            "transparency",
+            0.0,
+            "1",
+            (0.0, 1.0),
+            "t: r_d and r_n scale with (1 − t) (no transmitted term)",
+        ),
     ],
     build,
 };
