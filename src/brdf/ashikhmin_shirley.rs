@@ -42,7 +42,7 @@
 //! the specular albedo with F ≡ 1 stays ≤ 1 (the paper's max(μ_i, μ_o) denominator); measured
 //! with [`super::albedo`] over the property draws, n ∈ [0.1, 10⁷] and θ_i up to 89.9° (largest
 //! 1.000000 at n = 10⁷, normal incidence; `tests/brdf/models/ashikhmin_shirley.rs`). With
-//! `conductor` F ≤ 1 and R_d (1 − F(1)) ≤ 1 − F(1) likewise; the code still checks
+//! `conductor` F ≤ 1 and R_d (1 − F(1)) ≤ 1 − F(1) likewise; the Schlick form still checks
 //! `max_λ (R_s + R_d (1 − R_s)) ≤ 1` in case the ranges are ever widened.
 //!
 //! Numerics: ĥ's angles come from [`half_angles`] (f64, normalised inputs). The exponent is
