@@ -22,7 +22,7 @@ use std::path::Path;
 
 use glam::{DVec3, Vec3};
 use prism::plan::Plan;
-use prism::render::estimator::Estimator;
+use prism::render::estimator::{Estimator, LightQuery};
 use prism::render::integrator::{Context, LitLight};
 use prism::render::spectral::Scratch;
 use prism::render::stats::Counters;
@@ -107,7 +107,8 @@ fn shading(sc: &Scene, m: usize, dirs: &[(Vec3, Vec3)]) -> f64 {
             .map(|(k, &(wi, wo))| {
                 let wl = est.wavelengths(sc, k as u64, 0, 1);
                 let l = LitLight { light: 0, wi_l: wi, g: 1.0 };
-                est.light_xyz(sc, m, &l, wo, &wl, &mut scratch, &mut counters).y
+                est.light_xyz(sc, LightQuery { material: m, light: &l, wo }, &wl, &mut scratch, &mut counters)
+                    .y
             })
             .sum()
     })

@@ -74,7 +74,8 @@ struct Worst {
 }
 
 impl Worst {
-    fn add(&mut self, n: f64, k: f64, c: f64, reference: f64, got: f64, rel: f64, abs: f64) {
+    /// One comparison at (n, k, cosθ) with the tolerance (relative, absolute).
+    fn add(&mut self, (n, k, c): (f64, f64, f64), reference: f64, got: f64, (rel, abs): (f64, f64)) {
         self.count += 1;
         let err = (got - reference).abs();
         let excess = err / (rel * reference + abs);
@@ -97,11 +98,11 @@ fn f64_complex_and_real_forms_agree() {
                 let cplx = conductor_polarized_complex(c, n, k);
                 let (r, rc) = (real.unpolarized(), cplx.unpolarized());
                 if in_band(n, k, c) {
-                    band.add(n, k, c, r, rc, 1e-12, 1e-15);
+                    band.add((n, k, c), r, rc, (1e-12, 1e-15));
                 } else {
-                    out_band.add(n, k, c, r, rc, 1e-12, 1e-15);
-                    out_s.add(n, k, c, real.rs, cplx.rs, 1e-12, 1e-15);
-                    out_p.add(n, k, c, real.rp, cplx.rp, 1e-12, 1e-15);
+                    out_band.add((n, k, c), r, rc, (1e-12, 1e-15));
+                    out_s.add((n, k, c), real.rs, cplx.rs, (1e-12, 1e-15));
+                    out_p.add((n, k, c), real.rp, cplx.rp, (1e-12, 1e-15));
                 }
             }
         }
@@ -146,11 +147,11 @@ fn f32_matches_f64_reference() {
                 let (r, g) = (reference.unpolarized(), got.unpolarized() as f64);
                 assert!(g.is_finite() && (0.0..=1.0).contains(&g), "n {n} k {k} c {c}: {g}");
                 if in_band(n, k, c) {
-                    band.add(n, k, c, r, g, 1e-5, 2e-7);
+                    band.add((n, k, c), r, g, (1e-5, 2e-7));
                 } else {
-                    out_band.add(n, k, c, r, g, 1e-5, 2e-7);
-                    out_s.add(n, k, c, reference.rs, got.rs as f64, 1e-5, 2e-7);
-                    out_p.add(n, k, c, reference.rp, got.rp as f64, 1e-5, 2e-7);
+                    out_band.add((n, k, c), r, g, (1e-5, 2e-7));
+                    out_s.add((n, k, c), reference.rs, got.rs as f64, (1e-5, 2e-7));
+                    out_p.add((n, k, c), reference.rp, got.rp as f64, (1e-5, 2e-7));
                 }
             }
         }

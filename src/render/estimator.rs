@@ -18,7 +18,7 @@ use glam::{DVec3, Vec3};
 use super::integrator::LitLight;
 use super::rgb::RgbData;
 use super::sampler::{dim, hash, uniform};
-use super::spectral::{LambdaRules, McLambdas, Scratch, shade_light};
+use super::spectral::{LambdaRules, McLambdas, Scratch};
 use super::stats::{Counters, Stats};
 use crate::brdf::Brdf;
 use crate::error::{Error, InputError};
@@ -28,6 +28,15 @@ use crate::scene::{Scene, SpectralMode};
 use crate::spectrum::Spectrum;
 use crate::spectrum::quadrature::QuadratureRule;
 use crate::spectrum::sampling::stratified_u;
+
+/// One (shading point, light) pair to estimate: the material, the lit light (its index and ω_i
+/// in the shading frame) and ω_o in the same frame.
+#[derive(Clone, Copy, Debug)]
+pub struct LightQuery<'a> {
+    pub material: usize,
+    pub light: &'a LitLight,
+    pub wo: Vec3,
+}
 
 /// The wavelengths one pixel sample carries. Built once per sample on the stack and passed by
 /// reference (boxing the large variant would allocate per sample).
@@ -96,7 +105,8 @@ impl Estimator {
     /// width 1/(N·spp) over the pixel's samples (`spectrum::sampling::stratified_u`).
     pub fn wavelengths(&self, scene: &Scene, key: u64, s: u32, spp: u32) -> Wavelengths {
         let Estimator::PerWavelength(PerWavelength {
-            rules: LambdaRules::MonteCarlo { strategy, n }, ..
+            rules: LambdaRules::MonteCarlo { strategy, n, .. },
+            ..
         }) = self
         else {
             return Wavelengths::Fixed;
@@ -112,43 +122,22 @@ impl Estimator {
     pub fn light_xyz(
         &self,
         scene: &Scene,
-        material: usize,
-        l: &LitLight,
-        wo: Vec3,
+        q: LightQuery,
         wl: &Wavelengths,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
-        let brdf = scene.materials[material].brdf.as_ref();
+        let brdf = scene.materials[q.material].brdf.as_ref();
         match self {
-            Estimator::Exact(e) => exact_shade(
-                &e.pre,
-                material,
-                brdf,
-                l.wi_l,
-                wo,
-                e.light_shape[l.light],
-                &mut scratch.f,
-                counters,
-            ),
+            Estimator::Exact(e) => e.shade(brdf, q, &mut scratch.f, counters),
             Estimator::PerWavelength(p) => {
                 let mc = match wl {
                     Wavelengths::Sampled(mc) => Some(mc),
                     Wavelengths::Fixed => None,
                 };
-                shade_light(
-                    &p.rules,
-                    mc,
-                    brdf,
-                    l.wi_l,
-                    wo,
-                    &scene.lights[l.light],
-                    l.light,
-                    scratch,
-                    counters,
-                )
+                p.rules.shade(brdf, q.light, q.wo, mc, scratch, counters)
             }
-            Estimator::Rgb(rgb) => rgb.to_film(rgb.light(material, l, wo, counters)),
+            Estimator::Rgb(rgb) => rgb.to_film(rgb.light(q.material, q.light, q.wo, counters)),
         }
     }
 
@@ -232,43 +221,43 @@ impl PerWavelength {
     }
 }
 
-/// XYZ of `f_r(ω_i, ω_o) × S_norm` for material `m` and light shape `shape` with unit geometric
-/// factor, from the declared terms and the plan's precomputed data.
-#[inline]
-fn exact_shade(
-    pre: &Precomputed,
-    m: usize,
-    brdf: &dyn Brdf,
-    wi: Vec3,
-    wo: Vec3,
-    shape: usize,
-    scratch: &mut Vec<f32>,
-    counters: &mut Counters,
-) -> DVec3 {
-    counters.shading.brdf_evaluations += 1;
-    let terms = &pre.terms[m];
-    let mut acc = DVec3::ZERO;
-    brdf.walk_terms(wi, wo, |t, _, w| match &terms[t] {
-        TermData::Xyz(v) => {
-            if w.geometric != 0.0 {
-                acc += v[shape] * w.geometric as f64;
+impl Exact {
+    /// XYZ of `f_r(ω_i, ω_o) × S_norm` for the query's material and its light's shape with unit
+    /// geometric factor, from the declared terms and the plan's precomputed data.
+    #[inline]
+    fn shade(
+        &self,
+        brdf: &dyn Brdf,
+        q: LightQuery,
+        scratch: &mut Vec<f32>,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        let (wi, wo, shape) = (q.light.wi_l, q.wo, self.light_shape[q.light.light]);
+        counters.shading.brdf_evaluations += 1;
+        let terms = &self.pre.terms[q.material];
+        let mut acc = DVec3::ZERO;
+        brdf.walk_terms(wi, wo, |t, _, w| match &terms[t] {
+            TermData::Xyz(v) => {
+                if w.geometric != 0.0 {
+                    acc += v[shape] * w.geometric as f64;
+                }
             }
-        }
-        TermData::Table(tabs) => {
-            if w.geometric != 0.0 {
-                let x = tabs[shape].lookup(w.x);
-                acc += DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w.geometric as f64;
+            TermData::Table(tabs) => {
+                if w.geometric != 0.0 {
+                    let x = tabs[shape].lookup(w.x);
+                    acc += DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w.geometric as f64;
+                }
             }
-        }
-        TermData::Rule(rules) => {
-            let (rule, lanes) = &rules[shape];
-            scratch.resize(lanes.len(), 0.0);
-            brdf.eval_term_lanes(t, wi, wo, lanes, scratch);
-            counters.shading.per_wavelength_evaluations += lanes.len() as u64;
-            for (k, f) in scratch.iter().enumerate() {
-                acc += rule.weights[k] * *f as f64;
+            TermData::Rule(rules) => {
+                let (rule, lanes) = &rules[shape];
+                scratch.resize(lanes.len(), 0.0);
+                brdf.eval_term_lanes(t, wi, wo, lanes, scratch);
+                counters.shading.per_wavelength_evaluations += lanes.len() as u64;
+                for (k, f) in scratch.iter().enumerate() {
+                    acc += rule.weights[k] * *f as f64;
+                }
             }
-        }
-    });
-    acc
+        });
+        acc
+    }
 }

@@ -12,7 +12,7 @@
 
 use glam::{DVec3, Vec3};
 
-use super::estimator::Estimator;
+use super::estimator::{Estimator, LightQuery};
 use super::sampler::pixel_position;
 use super::shading::Surface;
 use super::spectral::Scratch;
@@ -212,7 +212,8 @@ impl<'a> Context<'a> {
         self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
         let mut xyz = DVec3::ZERO;
         for l in &lit {
-            xyz += l.g * est.light_xyz(sc, material, l, wo_l, &wl, scratch, counters);
+            xyz +=
+                l.g * est.light_xyz(sc, LightQuery { material, light: l, wo: wo_l }, &wl, scratch, counters);
         }
         scratch.lit = lit;
         xyz += est.ambient(material, &wl, counters);

@@ -20,7 +20,7 @@ use std::sync::OnceLock;
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::estimator::Wavelengths;
+use super::estimator::{LightQuery, Wavelengths};
 use super::integrator::Context;
 use super::spectral::Scratch;
 use super::stats::Counters;
@@ -127,8 +127,14 @@ fn evaluate_point(
     let mut lit = std::mem::take(&mut scratch.lit);
     ctx.gather_lights(&hit, &frame, wo_l, shadows, &mut lit, counters);
     for l in &lit {
-        out[l.light] =
-            l.g * est.light_xyz(ctx.scene, material, l, wo_l, &Wavelengths::Fixed, scratch, counters);
+        out[l.light] = l.g
+            * est.light_xyz(
+                ctx.scene,
+                LightQuery { material, light: l, wo: wo_l },
+                &Wavelengths::Fixed,
+                scratch,
+                counters,
+            );
     }
     scratch.lit = lit;
     out[nl] = est.ambient(material, &Wavelengths::Fixed, counters);

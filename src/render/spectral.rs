@@ -70,13 +70,12 @@ impl McLambdas {
 #[derive(Debug)]
 pub enum LambdaRules {
     /// One rule per light (`rules[light]`; lights of equal shape share one rule's contents).
-    Deterministic {
-        rules: Vec<std::sync::Arc<QuadratureRule>>,
-        lanes: Vec<Vec<f32>>,
-    },
+    Deterministic { rules: Vec<std::sync::Arc<QuadratureRule>>, lanes: Vec<Vec<f32>> },
     MonteCarlo {
         strategy: McStrategy,
         n: usize,
+        /// Each light's spectrum shape (the Monte Carlo weights carry no light).
+        shapes: Vec<std::sync::Arc<crate::scene::LightShape>>,
     },
 }
 
@@ -101,6 +100,7 @@ impl LambdaRules {
             let lanes = rules.iter().map(|r| r.nodes.iter().map(|&l| l as f32).collect()).collect();
             LambdaRules::Deterministic { rules, lanes }
         };
+        let shapes = lights.iter().map(|l| l.shape.clone()).collect();
         Ok(match mode {
             SpectralMode::Grid { step } => {
                 let rules = lights
@@ -116,9 +116,11 @@ impl LambdaRules {
                     .collect::<Result<_, _>>()?;
                 det(rules)
             }
-            SpectralMode::Hero { n } => LambdaRules::MonteCarlo { strategy: McStrategy::Hero, n: n as usize },
+            SpectralMode::Hero { n } => {
+                LambdaRules::MonteCarlo { strategy: McStrategy::Hero, n: n as usize, shapes }
+            }
             SpectralMode::Visible { n } => {
-                LambdaRules::MonteCarlo { strategy: McStrategy::Visible, n: n as usize }
+                LambdaRules::MonteCarlo { strategy: McStrategy::Visible, n: n as usize, shapes }
             }
             other => {
                 return Err(crate::error::InputError::msg(format!(
@@ -155,44 +157,48 @@ pub struct Scratch {
     pub lit: Vec<super::integrator::LitLight>,
 }
 
-/// XYZ of `f_r(ω_i, ω_o, λ) × I_norm(λ)` for light `li` with unit geometric factor: what the
-/// light contributes once multiplied by `scale · cosθ_i · f_att`.
-pub fn shade_light(
-    rules: &LambdaRules,
-    mc: Option<&McLambdas>,
-    brdf: &dyn Brdf,
-    wi: Vec3,
-    wo: Vec3,
-    light: &Light,
-    li: usize,
-    scratch: &mut Scratch,
-    counters: &mut Counters,
-) -> DVec3 {
-    counters.shading.brdf_evaluations += 1;
-    match rules {
-        LambdaRules::Deterministic { rules, lanes } => {
-            let lanes = &lanes[li];
-            scratch.f.resize(lanes.len(), 0.0);
-            brdf.eval_lanes(wi, wo, lanes, &mut scratch.f);
-            counters.shading.per_wavelength_evaluations += lanes.len() as u64;
-            let w = &rules[li].weights;
-            let mut acc = DVec3::ZERO;
-            for (k, &f) in scratch.f.iter().enumerate() {
-                acc += w[k] * f as f64;
+impl LambdaRules {
+    /// XYZ of `f_r(ω_i, ω_o, λ) × I_norm(λ)` for the lit light `l` with unit geometric factor:
+    /// what the light contributes once multiplied by `scale · cosθ_i · f_att`. Monte Carlo rules
+    /// read the sample's wavelengths `mc` (a deterministic caller gives none and gets 0).
+    pub fn shade(
+        &self,
+        brdf: &dyn Brdf,
+        l: &super::integrator::LitLight,
+        wo: Vec3,
+        mc: Option<&McLambdas>,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        counters.shading.brdf_evaluations += 1;
+        let (wi, li) = (l.wi_l, l.light);
+        match self {
+            LambdaRules::Deterministic { rules, lanes } => {
+                let lanes = &lanes[li];
+                scratch.f.resize(lanes.len(), 0.0);
+                brdf.eval_lanes(wi, wo, lanes, &mut scratch.f);
+                counters.shading.per_wavelength_evaluations += lanes.len() as u64;
+                let w = &rules[li].weights;
+                let mut acc = DVec3::ZERO;
+                for (k, &f) in scratch.f.iter().enumerate() {
+                    acc += w[k] * f as f64;
+                }
+                acc
             }
-            acc
-        }
-        LambdaRules::MonteCarlo { .. } => {
-            let mc = mc.expect("Monte Carlo wavelengths for this sample");
-            let n = mc.n;
-            scratch.f.resize(n, 0.0);
-            brdf.eval_lanes(wi, wo, &mc.lambda[..n], &mut scratch.f);
-            counters.shading.per_wavelength_evaluations += n as u64;
-            let mut acc = DVec3::ZERO;
-            for j in 0..n {
-                acc += mc.w[j] * (scratch.f[j] as f64 * light.shape.spectrum.eval(mc.lambda[j] as f64));
+            LambdaRules::MonteCarlo { shapes, .. } => {
+                debug_assert!(mc.is_some(), "a Monte Carlo rule shades with the sample's wavelengths");
+                let Some(mc) = mc else { return DVec3::ZERO };
+                let n = mc.n;
+                scratch.f.resize(n, 0.0);
+                brdf.eval_lanes(wi, wo, &mc.lambda[..n], &mut scratch.f);
+                counters.shading.per_wavelength_evaluations += n as u64;
+                let shape = &shapes[li].spectrum;
+                let mut acc = DVec3::ZERO;
+                for j in 0..n {
+                    acc += mc.w[j] * (scratch.f[j] as f64 * shape.eval(mc.lambda[j] as f64));
+                }
+                acc
             }
-            acc
         }
     }
 }
