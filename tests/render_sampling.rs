@@ -156,3 +156,62 @@ fn monte_carlo_image_error_falls_with_spp() {
         assert!(means[3] <= last, "{mode}: mean ΔE00 {:.3} at 1024 spp (allowed {last})", means[3]);
     }
 }
+
+/// Kensler's CMJ puts sample s at `x = (i + (σ_y + ξ_x)/k)/m`, `y = (j + (σ_x + ξ_y)/m)/k` on an
+/// m × k grid: its in-cell offsets `(ξ_x, ξ_y) = frac(m·k·(x, y))` must be independent
+/// uniforms. One stream for both (ξ_x = ξ_y) keeps every 1-D stratification intact and puts all
+/// offsets on the diagonal; here, over 10⁴ pixels: Pearson |r| ≤ 4/√N, and the star
+/// discrepancy over anchored boxes `[0, a) × [0, b)` on a 1/32 grid ≤ 3/√N (an iid uniform
+/// set of N points measures ≈ 1/√N; one on the diagonal 0.25).
+#[test]
+fn pixel_jitter_offsets_are_independent_in_2d() {
+    use prism::render::sampler::pixel_position;
+    for n in [16u32, 12, 7] {
+        let m = (n as f64).sqrt().floor() as u32;
+        let k = n.div_ceil(m);
+        let mk = (m * k) as f64;
+        let mut pts = Vec::new();
+        for pixel in 0..10_000u64 {
+            for s in 0..n {
+                let (x, y) = pixel_position(11, pixel, s, n);
+                pts.push(((x * mk).fract(), (y * mk).fract()));
+            }
+        }
+        let nf = pts.len() as f64;
+        let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / nf, pts.iter().map(|p| p.1).sum::<f64>() / nf);
+        let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+        for &(u, v) in &pts {
+            sxy += (u - mx) * (v - my);
+            sxx += (u - mx) * (u - mx);
+            syy += (v - my) * (v - my);
+        }
+        let r = sxy / (sxx * syy).sqrt();
+        // counts on a 32 × 32 grid, summed into anchored boxes
+        const G: usize = 32;
+        let mut cells = [[0u32; G]; G];
+        for &(u, v) in &pts {
+            cells[((u * G as f64) as usize).min(G - 1)][((v * G as f64) as usize).min(G - 1)] += 1;
+        }
+        let mut disc = 0.0f64;
+        let mut col = [0u32; G];
+        for a in 0..G {
+            let mut acc = 0u32;
+            for b in 0..G {
+                col[b] += cells[a][b];
+                acc += col[b];
+                let area = (a + 1) as f64 * (b + 1) as f64 / (G * G) as f64;
+                disc = disc.max((acc as f64 / nf - area).abs());
+            }
+        }
+        println!(
+            "n = {n}: {} offsets, correlation {r:+.2e}, star discrepancy {disc:.2e} (1/√N = {:.1e})",
+            pts.len(),
+            1.0 / nf.sqrt()
+        );
+        assert!(r.abs() <= 4.0 / nf.sqrt(), "n = {n}: in-cell offsets correlate: r = {r}");
+        assert!(
+            disc <= 3.0 / nf.sqrt(),
+            "n = {n}: in-cell offsets are not uniform in 2-D: discrepancy {disc}"
+        );
+    }
+}
