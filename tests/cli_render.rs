@@ -68,7 +68,57 @@ fn renders_png_and_exr_with_stats() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let img = prism::output::exr_out::read(&exr).unwrap();
     assert_eq!((img.width, img.height), (24, 16));
-    assert!(img.xyz.is_some());
+    let xyz = img.xyz.as_ref().unwrap();
+    // the PNG again, 11 EV brighter so the dark sphere's pixels span the 8-bit range
+    let bright = d.join("bright.png");
+    let o = prism()
+        .args(["render"])
+        .arg(d.join("s.toml"))
+        .arg("-o")
+        .arg(&bright)
+        .args(["--quiet", "--exposure", "11"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let png = prism::output::read::read_linear(&bright).unwrap();
+    // pixel values against the closed form of the lit Lambertian sphere (one sample per pixel,
+    // at its centre): L = (ρ/π) I cosθ / d² with I(λ) = Φ S(λ) / (4π ∫S), S = D65 (the default)
+    let sc = prism::scene::load(&d.join("s.toml")).unwrap();
+    let d65 = prism::spectrum::data::illuminant_spectrum("D65").unwrap();
+    let s_xyz = prism::spectrum::sum_1nm_xyz(prism::colour::Observer::Cie1931_2, &[&d65]);
+    let s_int: f64 =
+        (0..=470).map(|i| d65.eval(360.0 + i as f64) * if i == 0 || i == 470 { 0.5 } else { 1.0 }).sum();
+    let light = glam::DVec3::new(2.0, 2.0, 3.0);
+    let mut checked = 0;
+    for (px, py) in [(12, 8), (13, 7), (10, 9), (14, 6)] {
+        let (o, dir) = sc.camera.ray(px as f64 + 0.5, py as f64 + 0.5);
+        let dir = dir.normalize();
+        let b = o.dot(dir);
+        let t = -b - (b * b - o.length_squared() + 1.0).sqrt();
+        let p = o + dir * t;
+        let (l, dist2) = ((light - p).normalize(), (light - p).length_squared());
+        let want = s_xyz
+            * (0.5 / std::f64::consts::PI * 100.0 / (4.0 * std::f64::consts::PI * s_int) * p.dot(l) / dist2);
+        let i = py * 24 + px;
+        let got = glam::DVec3::from(xyz[i].map(f64::from));
+        // the EXR is half precision (11-bit mantissa): measured ≤ 3.8e-4 of the largest channel
+        assert!(
+            (got - want).abs().max_element() <= 5e-4 * want.max_element(),
+            "EXR XYZ pixel ({px}, {py}): {got} vs {want}"
+        );
+        // within the PNG's 8-bit rounding, unclipped
+        let rgb = prism::colour::srgb::xyz_to_linear_srgb(want) * 2048.0;
+        assert!(rgb.max_element() < 0.95 && rgb.min_element() > 0.05, "{rgb}");
+        for c in 0..3 {
+            let (e, g) = (
+                prism::colour::srgb::encode(rgb[c].clamp(0.0, 1.0)),
+                prism::colour::srgb::encode(png.rgb[i][c] as f64),
+            );
+            assert!((e - g).abs() <= 0.5 / 255.0 + 1e-6, "PNG pixel ({px}, {py}) channel {c}: {g} vs {e}");
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 4);
     assert!(img.metadata.iter().any(|(k, _)| k == "prism:plan_hash"));
     // no temporary file is left beside the outputs
     for e in std::fs::read_dir(&d).unwrap() {

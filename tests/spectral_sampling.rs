@@ -2,7 +2,7 @@
 //! piecewise-linear product (spectrum × light × CMF, computed exactly by `continuous_xyz`):
 //! |estimate − target| ≤ 4σ̂/√n per XYZ channel with n ≥ 10⁶ samples, on a smooth spectrum, a
 //! 2 nm spike and a step. The gap between that integral and the 1 nm sum (the exact target of
-//! the deterministic rules) is printed.
+//! the deterministic rules) is printed and bounded just above its measured value.
 
 use glam::DVec3;
 use prism::colour::Observer;
@@ -161,7 +161,11 @@ fn gap_between_continuous_integral_and_1nm_sum() {
     let obs = Observer::Cie1931_2;
     let d65 = data::illuminant_spectrum("D65").unwrap();
     let light = d65.scaled(1.0 / sum_1nm_xyz(obs, &[&d65]).y);
-    for (name, f) in test_spectra() {
+    // largest |gap|/Y per spectrum allowed, just above the measured (X, Y, Z) gaps/Y:
+    // smooth (−6.37e-5, −7.25e-6, −8.94e-5), spike (−7.19e-5, −2.26e-4, +2.03e-6),
+    // step (−3.05e-3, −2.87e-3, −9.99e-6)
+    let bounds = [1.0e-4, 2.5e-4, 3.3e-3];
+    for ((name, f), bound) in test_spectra().into_iter().zip(bounds) {
         let c = continuous_xyz(obs, &[&f, &light]).unwrap();
         let s = sum_1nm_xyz(obs, &[&f, &light]);
         let rel = (c - s) / s.y;
@@ -169,7 +173,7 @@ fn gap_between_continuous_integral_and_1nm_sum() {
             "{name:>10}: 1 nm sum XYZ ({:.7}, {:.7}, {:.7}), continuous ({:.7}, {:.7}, {:.7}), gap/Y ({:+.2e}, {:+.2e}, {:+.2e})",
             s.x, s.y, s.z, c.x, c.y, c.z, rel.x, rel.y, rel.z
         );
-        assert!(rel.abs().max_element() < 0.05, "the two targets are close but not equal");
+        assert!(rel.abs().max_element() < bound, "{name}: gap/Y {rel:?} (allowed {bound:e})");
     }
 }
 
