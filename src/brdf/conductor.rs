@@ -561,9 +561,17 @@ mod tests {
             for c in [0.0, 0.1, 0.3, 0.6, 0.9, 1.0] {
                 // the LSK base term is Schlick with the exact F0
                 assert!((lazanyi_szirmay_kalos_base(c, n, k) - schlick_conductor(c, n, k)).abs() < 1e-15);
-                // both are a few percent off at intermediate angles, not more
+                // off at intermediate angles by a few 1e-3 (LSK) and a few 1e-2 (Schlick), LSK
+                // never more than Schlick: largest |LSK − exact| measured 7.72e-3 at (0.27, 3.41),
+                // c = 0.3; largest |Schlick − exact| 3.37e-2 at (1.1, 2.5), c = 0.1
                 let e = conductor_f64(c, n, k);
-                assert!((lazanyi_szirmay_kalos(c, n, k) - e).abs() < 0.1, "{n} {k} {c}");
+                let (lsk, schlick) =
+                    ((lazanyi_szirmay_kalos(c, n, k) - e).abs(), (schlick_conductor(c, n, k) - e).abs());
+                assert!(
+                    lsk < 8e-3 && schlick < 3.5e-2,
+                    "{n} {k} {c}: LSK error {lsk:e}, Schlick error {schlick:e}"
+                );
+                assert!(lsk <= schlick, "{n} {k} {c}: LSK error {lsk:e} above Schlick's {schlick:e}");
             }
         }
     }
