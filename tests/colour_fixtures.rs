@@ -211,3 +211,30 @@ fn image_delta_e_follows_conventions_section_5() {
     }
     assert!(image_delta_e(RgbImageView::new(w, h, &r), RgbImageView::new(h, w, &t)).is_err());
 }
+
+/// The sRGB matrices against their definition (IEC 61966-2-1, ITU-R BT.709 primaries): the
+/// columns of RGB → XYZ are the primaries' XYZ, scaled so that RGB (1, 1, 1) is the D65 white
+/// (x, y) = (0.3127, 0.3290) with Y = 1 (SMPTE RP 177's derivation, done here in f64). The
+/// standard prints 4 digits: measured |printed − derived| ≤ 3.9e-5 for RGB → XYZ and ≤ 3.7e-4
+/// for its inverse (3.2406 printed, 3.24097 derived); RGB (1, 1, 1) is D65 within 5.8e-5 and
+/// the printed matrices' product is I within 4.0e-5.
+#[test]
+fn srgb_matrices_follow_from_the_primaries_and_white() {
+    use glam::DMat3;
+    let xyz_of = |x: f64, y: f64| DVec3::new(x / y, 1.0, (1.0 - x - y) / y);
+    let p = DMat3::from_cols(xyz_of(0.64, 0.33), xyz_of(0.30, 0.60), xyz_of(0.15, 0.06));
+    let white = xyz_of(0.3127, 0.3290);
+    let s = p.inverse() * white;
+    let derived = DMat3::from_cols(p.x_axis * s.x, p.y_axis * s.y, p.z_axis * s.z);
+    let diff =
+        |a: DMat3, b: DMat3| (0..3).map(|c| (a.col(c) - b.col(c)).abs().max_element()).fold(0.0, f64::max);
+    let (e_fwd, e_inv) = (diff(srgb::SRGB_TO_XYZ, derived), diff(srgb::XYZ_TO_SRGB, derived.inverse()));
+    println!("sRGB → XYZ: printed − derived ≤ {e_fwd:.1e}; XYZ → sRGB: ≤ {e_inv:.1e}");
+    assert!(e_fwd <= 4e-5, "RGB → XYZ {:?} vs derived {derived:?}", srgb::SRGB_TO_XYZ);
+    assert!(e_inv <= 4e-4, "XYZ → RGB {:?} vs derived {:?}", srgb::XYZ_TO_SRGB, derived.inverse());
+    let w = srgb::linear_srgb_to_xyz(DVec3::ONE);
+    assert!((w - white).abs().max_element() <= 7e-5, "RGB (1, 1, 1) → {w} vs D65 {white}");
+    let e_id = diff(srgb::XYZ_TO_SRGB * srgb::SRGB_TO_XYZ, DMat3::IDENTITY);
+    println!("white {:.1e}, product − I {e_id:.1e}", (w - white).abs().max_element());
+    assert!(e_id <= 5e-5, "XYZ → RGB × RGB → XYZ − I: {e_id:e}");
+}

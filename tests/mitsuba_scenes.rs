@@ -624,3 +624,77 @@ fn meshes_without_normals_are_noted() {
     assert!(l.notes.iter().any(|n| n.contains("no point or directional light")), "{:?}", l.notes);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A Mitsuba `roughplastic`'s `alpha` reaches the BRDF as prism's own `alpha`: its values equal
+/// those of the same material written in prism's TOML, for several α and both distributions, at
+/// directions from the highlight's core to its tail; and α changes them (so the comparison
+/// can fail).
+#[test]
+fn roughplastic_alpha_reaches_the_brdf() {
+    let dirs = [
+        (Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, 1.0)),
+        (Vec3::new(0.3, 0.0, 0.954), Vec3::new(-0.3, 0.05, 0.952)),
+        (Vec3::new(0.6, 0.2, 0.775), Vec3::new(-0.5, -0.3, 0.812)),
+        (Vec3::new(0.1, 0.7, 0.707), Vec3::new(0.2, -0.4, 0.894)),
+    ];
+    let values = |brdf: &dyn prism::brdf::Brdf| -> Vec<f32> {
+        dirs.iter()
+            .map(|&(wi, wo)| {
+                let mut out = [0.0f32];
+                brdf.eval_lanes(wi.normalize(), wo.normalize(), &[550.0], &mut out);
+                out[0]
+            })
+            .collect()
+    };
+    let mut previous: Option<Vec<f32>> = None;
+    for dist in ["beckmann", "ggx"] {
+        for alpha in [0.05, 0.3, 0.6] {
+            let l = load_ok(&wrap(&format!(
+                r#"<shape type="sphere"><bsdf type="roughplastic">
+        <string name="distribution" value="{dist}"/><float name="alpha" value="{alpha}"/>
+        <float name="int_ior" value="1.5"/><float name="ext_ior" value="1.0"/>
+        <rgb name="diffuse_reflectance" value="0.5"/></bsdf></shape>
+    <emitter type="point"><point name="position" value="0, 0, 5"/></emitter>"#
+            )));
+            let toml = format!(
+                r#"
+[camera]
+position = [0, 0, 5]
+look_at = [0, 0, 0]
+resolution = [8, 8]
+[[lights]]
+type = "point"
+position = [0, 0, 5]
+power_w = 1
+[materials.m]
+model = "roughplastic"
+distribution = "{dist}"
+alpha = {alpha}
+int_ior = 1.5
+ext_ior = 1.0
+diffuse_reflectance = 0.5
+[[objects]]
+shape = "sphere"
+radius = 1
+material = "m"
+"#
+            );
+            let t = prism::scene::toml_format::parse("t.toml", &toml, Path::new(".")).unwrap();
+            let (got, want) =
+                (values(l.scene.materials[0].brdf.as_ref()), values(t.materials[0].brdf.as_ref()));
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    (g - w).abs() <= 1e-5 * w.abs(),
+                    "{dist} α = {alpha}: Mitsuba {got:?} vs TOML {want:?}"
+                );
+            }
+            if let Some(p) = &previous {
+                assert!(
+                    (p[0] - got[0]).abs() > 0.05 * got[0],
+                    "{dist} α = {alpha}: α changes nothing: {got:?}"
+                );
+            }
+            previous = Some(got);
+        }
+    }
+}

@@ -399,3 +399,75 @@ fn plan_states_the_tessellation_of_flat_and_gouraud_spheres() {
     assert!(text.contains("12 segments (UV sphere, 120 triangles)"), "{text}");
     assert_eq!(prism::plan::print::to_json(&plan, true)["sphere_tessellation_segments"], 12);
 }
+
+/// The capsule rule's boundary, from the other side: the plan skips a sphere A's shadow rays
+/// toward a light exactly when a sphere B lies outside the capsule of radius r_A + r_B around
+/// [c_A, L] (for a directional light, the half-infinite ray from c_A). B is placed 1 % inside or
+/// outside that radius beside the segment, beyond the light (the far cap) and behind A (the near
+/// cap), in random configurations: traced inside, skipped outside, so the rule is conservative
+/// and no looser than it says.
+#[test]
+fn capsule_rule_skips_exactly_outside_the_capsule() {
+    let mut rng = Lcg(977);
+    let unit = |rng: &mut Lcg| loop {
+        let v = DVec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        if v.length_squared() > 0.05 && v.length_squared() <= 1.0 {
+            return v.normalize();
+        }
+    };
+    let mut checked = 0;
+    for case in 0..150 {
+        let ca = DVec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+        let (ra, rb) = (rng.range(0.2, 1.5), rng.range(0.1, 1.0));
+        let directional = case % 3 == 2;
+        let to_light = unit(&mut rng) * rng.range(4.0, 12.0);
+        let light = ca + to_light;
+        let axis = to_light.normalize();
+        let perp = {
+            let u = unit(&mut rng);
+            (u - axis * u.dot(axis)).normalize()
+        };
+        let away = |rng: &mut Lcg, sign: f64| {
+            let u = unit(rng);
+            let u = if u.dot(axis) * sign < 0.0 { -u } else { u };
+            (u + axis * sign * 0.5).normalize()
+        };
+        let mut places = vec![("beside", ca + to_light * rng.range(0.05, 0.95), perp)];
+        places.push(("behind A", ca, away(&mut rng, -1.0)));
+        if !directional {
+            places.push(("beyond the light", light, away(&mut rng, 1.0)));
+        }
+        for (what, base, dir) in places {
+            for (scale, want) in [(0.99, true), (1.01, false)] {
+                let cb = base + dir * (ra + rb) * scale;
+                let light_toml = if directional {
+                    format!(
+                        "type = \"directional\"\ndirection = [{}, {}, {}]\nluminous_scale = 1",
+                        -axis.x, -axis.y, -axis.z
+                    )
+                } else {
+                    format!(
+                        "type = \"point\"\nposition = [{}, {}, {}]\nluminous_scale = 1",
+                        light.x, light.y, light.z
+                    )
+                };
+                let text = format!(
+                    "[camera]\nposition = [0, 0, 30]\nlook_at = [0, 0, 0]\nresolution = [4, 4]\n[[lights]]\n{light_toml}\n[materials.m]\nmodel = \"lambert\"\n\
+                     [[objects]]\nshape = \"sphere\"\ncenter = [{}, {}, {}]\nradius = {ra}\nmaterial = \"m\"\n\
+                     [[objects]]\nshape = \"sphere\"\ncenter = [{}, {}, {}]\nradius = {rb}\nmaterial = \"m\"\n",
+                    ca.x, ca.y, ca.z, cb.x, cb.y, cb.z
+                );
+                let plan = Plan::build(&parse(&text));
+                assert_eq!(
+                    plan.shadows[0][0],
+                    want,
+                    "case {case} ({}), B {what} at {scale} × (r_A + r_B): traced {} (want {want})",
+                    if directional { "directional" } else { "point" },
+                    plan.shadows[0][0]
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 700, "{checked}");
+}
