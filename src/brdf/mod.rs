@@ -20,6 +20,11 @@
 //! `tests/brdf_properties.rs` rebuilds `eval` from the declaration for random inputs, so a
 //! model cannot claim to be separable and be wrong. `eval_lanes` is written from the paper's
 //! formula, independently of `term_weights`.
+//!
+//! # Delta lobes
+//! A model with an ideal specular (mirror) component, such as HTSG's ρ_sp, declares it with
+//! [`Brdf::specular_delta`]: a [`ScalarSpectral`] of x = cosθ_i giving the lobe's reflectance
+//! ρ_s(θ_i, λ). It is not a term (a delta has no finite f_r) and `eval` never includes it.
 
 pub mod albedo;
 pub mod blinn;
@@ -27,6 +32,7 @@ pub mod blinn_phong;
 pub mod conductor;
 pub mod cook_torrance;
 pub mod fresnel;
+pub mod htsg;
 pub mod lambert;
 pub mod metal_params;
 pub mod microfacet;
@@ -154,6 +160,16 @@ pub trait Brdf: Send + Sync + Debug {
     /// The diffuse albedo, the default ambient coefficient k_a (conventions §2); `None` for
     /// models without a diffuse part (bare metals: k_a = 0).
     fn diffuse_albedo(&self) -> Option<Spectrum> {
+        None
+    }
+
+    /// A delta lobe about the mirror direction, if the model has one: its reflectance
+    /// `ρ_s(x = cosθ_i, λ)`, so that the radiance reflected toward ω_o is
+    /// `L_o(ω_o) = ρ_s(cosθ_o, λ) · L_i(reflect(ω_o))` (θ_i = θ_o on the mirror direction). The
+    /// lobe has no finite value and is never part of `eval_lanes` or the terms: under a point
+    /// light (a delta in direction too) it is not rendered unless the light has a radius.
+    /// Default: none.
+    fn specular_delta(&self) -> Option<Arc<dyn ScalarSpectral>> {
         None
     }
 }

@@ -323,6 +323,7 @@ pub fn models() -> &'static [ModelInfo] {
         super::schlick::INFO,
         super::plastic::INFO,
         super::roughplastic::INFO,
+        super::htsg::INFO,
     ];
     MODELS
 }
