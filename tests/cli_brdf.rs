@@ -29,8 +29,9 @@ fn eval(args: &[&str]) -> f64 {
     a.extend_from_slice(args);
     a.push("--json");
     let v = json(&a);
-    assert_eq!(v.as_object().unwrap().len(), 3, "{v}");
+    assert_eq!(v.as_object().unwrap().len(), 4, "{v}");
     assert!(v["model"].is_string() && v["wavelength_nm"].is_number(), "{v}");
+    assert!(v["specular_delta"].is_null() || v["specular_delta"].is_number(), "{v}");
     v["value"].as_f64().unwrap()
 }
 
@@ -121,8 +122,9 @@ fn eval_equals_the_library_and_the_closed_forms() {
     }
     // same value as the library, for every model with its defaults
     let (wi, wo) = ((35.0, 10.0), (50.0, 170.0));
+    let lib = Library::new();
     for m in models() {
-        let b = m.with_defaults().unwrap();
+        let b = prism::brdf::metal_params::instantiate(m, Vec::new(), &lib, None).unwrap();
         let want = b.eval_one(direction_deg(wi.0, wi.1), direction_deg(wo.0, wo.1), 600.0) as f64;
         let got = eval(&["--model", m.id, "--wi", "35,10", "--wo", "50,170", "--wavelength", "600"]);
         // serde_json parses floats to within an ulp (no `float_roundtrip`)
@@ -328,4 +330,85 @@ fn plot_writes_an_svg_atomically_and_only_on_success() {
     );
     assert!(!bad_out.exists() && !d.join("lobe.png").exists());
     let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn htsg_eval_reports_its_delta_lobe_separately_and_plot_draws_it() {
+    let args = [
+        "brdf",
+        "eval",
+        "--model",
+        "htsg",
+        "--set",
+        "sigma0_um=0.05",
+        "--set",
+        "tau_um=1.5",
+        "--set",
+        "diffuse_albedo=0.2",
+        "--metal",
+        "Cu",
+        "--wi",
+        "30,0",
+        "--wo",
+        "30,180",
+        "--wavelength",
+        "600",
+        "--json",
+    ];
+    let v = json(&args);
+    let lib = Library::new();
+    let b = prism::brdf::metal_params::instantiate(
+        lookup("htsg").unwrap(),
+        vec![
+            ("sigma0_um".into(), ParamValue::Float(0.05)),
+            ("tau_um".into(), ParamValue::Float(1.5)),
+            ("diffuse_albedo".into(), ParamValue::Float(0.2)),
+            ("metal".into(), ParamValue::Text("Cu".into())),
+        ],
+        &lib,
+        None,
+    )
+    .unwrap();
+    let (wi, wo) = (direction_deg(30.0, 0.0), direction_deg(30.0, 180.0));
+    let want = b.eval_one(wi, wo, 600.0) as f64;
+    assert!((v["value"].as_f64().unwrap() - want).abs() <= 1e-15 * want, "{v}");
+    assert!(v["value"].as_f64().unwrap() > 0.2 / PI);
+    let rho_s = b.specular_delta().unwrap().eval(wi.z as f64, 600.0);
+    assert!((v["specular_delta"].as_f64().unwrap() - rho_s).abs() <= 1e-15 * rho_s, "{v}");
+    assert!(rho_s > 0.1 && rho_s < 1.0, "{rho_s}");
+    let l = json(&[
+        "brdf",
+        "eval",
+        "--model",
+        "lambert",
+        "--wi",
+        "30,0",
+        "--wo",
+        "30,180",
+        "--wavelength",
+        "600",
+        "--json",
+    ]);
+    assert!(l["specular_delta"].is_null(), "{l}");
+    let dir = tmp_dir("htsg_plot");
+    let out = dir.join("h.svg");
+    let (rc, text, err) = prism(&[
+        "brdf",
+        "plot",
+        "--model",
+        "htsg",
+        "--metal",
+        "Al",
+        "--set",
+        "sigma0_um=0.05",
+        "--theta-i",
+        "45",
+        "--wavelengths",
+        "400,700",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(text.contains("δ spike at 700 nm"), "{text}");
+    assert!(std::fs::read_to_string(&out).unwrap().contains("δ spike 400 nm"));
 }

@@ -5,10 +5,14 @@
 //!   its default parameters.
 //! * `eval --model ID [--set KEY=VALUE]... [--metal ID] --wi θ,φ --wo θ,φ --wavelength NM [--json]`:
 //!   f_r in sr⁻¹, no cosine (conventions §3); angles in degrees, φ from the tangent (x) axis.
-//!   JSON: `{"model", "value", "wavelength_nm"}`.
+//!   JSON: `{"model", "value", "wavelength_nm", "specular_delta"}`; `specular_delta` is the
+//!   reflectance ρ_s(θ_i, λ) of the model's mirror delta lobe (`L_o = ρ_s · L_i` along the mirror
+//!   direction; no finite f_r, so not part of `value`), or null for models without one.
 //! * `plot --model ID [--set ...] [--metal ID] --theta-i DEG [--wavelengths 450,550,650] -o F.svg`:
 //!   a polar plot of f_r cosθ_o in the plane of incidence, one curve per wavelength (the style of
 //!   the He et al. 1991 figures): light from the left at θ_i, the mirror direction on the right.
+//!   A model's delta lobe is drawn as a spike per wavelength along the mirror direction, its
+//!   length ρ_s × the outer radius (a perfect mirror reaches the outer arc).
 //!
 //! `--set` values follow the parameter's kind: numbers; spectra as a number, `λ:v, λ:v` pairs,
 //! an illuminant id, `blackbody:T` or a `.csv`/`.spd` file; names; `true`/`false`; metals by id
@@ -241,14 +245,21 @@ fn eval(a: EvalArgs) -> Result<(), Error> {
     if !v.is_finite() {
         return Err(Error::Internal(format!("{} returned {v}", info.id)));
     }
+    let spec = b.specular_delta().map(|s| s.eval(wi.z.clamp(0.0, 1.0) as f64, a.wavelength));
     if a.json {
-        let j = json!({ "model": info.id, "value": v, "wavelength_nm": a.wavelength });
+        let j =
+            json!({ "model": info.id, "value": v, "wavelength_nm": a.wavelength, "specular_delta": spec });
         super::out(&format!("{j}\n"));
     } else {
         super::out(&format!(
             "{}: f_r = {v} sr^-1 at {} nm (wi θ={}° φ={}°, wo θ={}° φ={}°)\n",
             info.id, a.wavelength, a.wi.0, a.wi.1, a.wo.0, a.wo.1
         ));
+        if let Some(r) = spec {
+            super::out(&format!(
+                "  plus a specular delta lobe along the mirror direction: rho_s = {r} (L_o = rho_s L_i; not in f_r)\n"
+            ));
+        }
     }
     Ok(())
 }
@@ -374,6 +385,15 @@ fn plot(a: PlotArgs) -> Result<(), Error> {
             dashed: false,
         });
     }
+    let spikes = delta_spikes(b.as_ref(), a.theta_i, &a.wavelengths.0, peak.0);
+    let r_max = spikes.as_ref().map(|(r, _)| *r);
+    let mut spike_text = String::new();
+    if let Some((_, sp)) = spikes {
+        for (l, rho, s) in sp {
+            spike_text += &format!("; δ spike at {l} nm: ρ_s = {rho:.6}");
+            series.push(s);
+        }
+    }
     let mut settings: Vec<String> = a.model.set.clone();
     if let Some(m) = &a.model.metal {
         settings.push(format!("metal={m}"));
@@ -389,13 +409,13 @@ fn plot(a: PlotArgs) -> Result<(), Error> {
             Ray { angle_deg: -a.theta_i, label: "light".into(), incoming: true, dashed: false },
             Ray { angle_deg: a.theta_i, label: "mirror".into(), incoming: false, dashed: true },
         ],
-        r_max: None,
+        r_max,
         r_label: "f_r cosθ_o [1/sr]".into(),
     };
     let svg = p.to_svg();
     write_atomic(&a.output, svg.as_bytes())?;
     super::out(&format!(
-        "wrote {} ({} curves; peak f_r cosθ_o = {:.6} sr^-1 at θ_o = {:.3}°, {} nm)\n",
+        "wrote {} ({} curves; peak f_r cosθ_o = {:.6} sr^-1 at θ_o = {:.3}°, {} nm{spike_text})\n",
         a.output.display(),
         a.wavelengths.0.len(),
         peak.0,
@@ -403,6 +423,37 @@ fn plot(a: PlotArgs) -> Result<(), Error> {
         peak.2
     ));
     Ok(())
+}
+
+/// The delta lobe's spikes (one per wavelength, side by side 0.4° apart along the mirror
+/// direction, length ρ_s × the outer radius) and that outer radius; None without a delta lobe.
+#[allow(clippy::type_complexity)]
+fn delta_spikes(
+    b: &dyn Brdf,
+    theta_i: f64,
+    lambdas: &[f64],
+    lobe_peak: f64,
+) -> Option<(f64, Vec<(f64, f64, Series)>)> {
+    let spec = b.specular_delta()?;
+    let r_out = prism::report::svg::nice_ceil(if lobe_peak > 0.0 { lobe_peak } else { 1.0 });
+    let cos_i = theta_i.to_radians().cos();
+    let n = lambdas.len() as f64;
+    let sp = lambdas
+        .iter()
+        .enumerate()
+        .map(|(j, &l)| {
+            let rho = spec.eval(cos_i, l);
+            let ang = (theta_i + 0.4 * (j as f64 - 0.5 * (n - 1.0))).min(89.9);
+            let s = Series {
+                label: format!("δ spike {l} nm: ρ_s = {rho:.3} (length ρ_s × outer radius)"),
+                colour: wavelength_colour(l),
+                points: vec![(ang, 0.0), (ang, rho * r_out)],
+                dashed: false,
+            };
+            (l, rho, s)
+        })
+        .collect();
+    Some((r_out, sp))
 }
 
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
