@@ -46,6 +46,7 @@ fn errors(mode: SeriesMode) -> (Vec<(f64, usize, f64)>, Vec<String>) {
     let mut per = vec![(0.0f64, 0usize, 0.0f64); 13];
     let mut bad = Vec::new();
     for c in fx["cases"].as_array().unwrap() {
+        assert_eq!(c["model"], "htsg");
         let b = build(&c["params"], &lib, mode);
         let (wi, wo) = (vec3(&c["wi"]), vec3(&c["wo"]));
         let l = c["lambda_nm"].as_f64().unwrap();
