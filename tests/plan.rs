@@ -399,3 +399,27 @@ fn plan_states_the_tessellation_of_flat_and_gouraud_spheres() {
     assert!(text.contains("12 segments (UV sphere, 120 triangles)"), "{text}");
     assert_eq!(prism::plan::print::to_json(&plan, true)["sphere_tessellation_segments"], 12);
 }
+
+#[test]
+fn htsg_plan_names_the_path_of_each_of_its_three_terms() {
+    let sc = parse(&scene_with(
+        "model = \"htsg\"\nmetal = \"Cu\"\nsigma0_um = 0.1\ntau_um = 1.0\ndiffuse_albedo = \"400:0.1, 700:0.3\"",
+    ));
+    let plan = Plan::build(&sc);
+    let ball = plan.materials.iter().find(|m| m.name == "ball").unwrap();
+    assert_eq!(ball.terms.len(), 2);
+    assert_eq!(ball.terms[0].name, "directional-diffuse");
+    assert!(matches!(ball.terms[0].how, TermHow::Quadrature { k, sweep_de } if k >= 2 && sweep_de <= 0.005));
+    assert_eq!((ball.terms[1].name, &ball.terms[1].how), ("uniform-diffuse", &TermHow::Separable));
+    let d = ball.delta.as_ref().expect("the specular delta is planned");
+    assert!(!d.rendered && d.reason.contains("delta × delta"), "{d:?}");
+    assert!(d.factor.starts_with("htsg-specular"), "{}", d.factor);
+    let text = prism::plan::print::to_text(&plan);
+    assert!(text.contains("spike not rendered (delta × delta)"), "{text}");
+    let json = prism::plan::print::to_json(&plan, true);
+    let m = json["materials"].as_array().unwrap().iter().find(|m| m["name"] == "ball").unwrap();
+    assert_eq!(m["specular_delta"]["rendered"], false);
+    assert_eq!(m["terms"][0]["how"]["kind"], "quadrature");
+    // a model without a delta lobe plans none
+    assert!(plan.materials.iter().find(|m| m.name == "floor").unwrap().delta.is_none());
+}

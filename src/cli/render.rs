@@ -86,6 +86,15 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     let t = Instant::now();
     let (mut sc, notes) = scene::mitsuba::load_any(&a.scene, &a.define)?;
     notes.iter().filter(|_| !a.quiet).for_each(|n| eprintln!("note: {n}"));
+    if !a.quiet {
+        for m in sc.materials.iter().filter(|m| m.brdf.specular_delta().is_some()) {
+            eprintln!(
+                "note: material `{}` ({}): its specular delta lobe is not rendered (delta × delta under point and directional lights)",
+                m.name,
+                m.brdf.id()
+            );
+        }
+    }
     let load_s = t.elapsed().as_secs_f64();
     if let Some(spp) = a.spp {
         if spp == 0 || spp > 1 << 20 {

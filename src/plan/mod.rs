@@ -10,6 +10,10 @@
 //! * **λ inside the lobe**: K-node quadrature against CMF × light SPD, K chosen per material
 //!   from a sweep of its own angular range for a target ΔE00 (default 0.01).
 //!
+//! A model's mirror delta lobe (HTSG's specular spike) is not a term; the plan lists it with
+//! the path it takes: under prism's point and directional lights it is not rendered
+//! (delta × delta), and `prism render` says so.
+//!
 //! Lights are deduplicated by spectrum *shape* (two D65 lights share every table). The plan
 //! also decides what is left out: shadow rays that nothing can block (`shadows`), the ambient
 //! pass without ambient light, the BVH without meshes, metal tables no material uses. In the
@@ -55,12 +59,27 @@ pub struct TermPlan {
     pub factor: String,
 }
 
+/// A material's mirror delta lobe ([`crate::brdf::Brdf::specular_delta`]).
+#[derive(Clone, Debug)]
+pub struct DeltaPlan {
+    /// What its reflectance is (`htsg-specular(…)`).
+    pub factor: String,
+    /// Whether the renderer shows it.
+    pub rendered: bool,
+    /// Why (not).
+    pub reason: String,
+}
+
 /// One material.
 #[derive(Clone, Debug)]
 pub struct MaterialPlan {
     pub name: String,
     pub model: &'static str,
     pub terms: Vec<TermPlan>,
+    /// The mirror delta lobe, if the model has one. prism's lights are points and directions,
+    /// deltas in direction themselves, so a delta lobe times a delta light has no finite value:
+    /// the spike is not rendered (delta × delta).
+    pub delta: Option<DeltaPlan>,
     /// Whether an ambient constant is precomputed (ambient light and k_a ≠ 0).
     pub ambient: bool,
 }
@@ -165,7 +184,13 @@ impl Plan {
                     .collect();
                 let ambient =
                     scene.ambient.is_some() && m.ambient_coefficient().is_some_and(|k| k.max_visible() > 0.0);
-                MaterialPlan { name: m.name.clone(), model: m.brdf.id(), terms, ambient }
+                let delta = m.brdf.specular_delta().map(|d| DeltaPlan {
+                    factor: d.describe(),
+                    rendered: false,
+                    reason: "spike not rendered (delta × delta): point and directional lights are deltas in direction"
+                        .to_string(),
+                });
+                MaterialPlan { name: m.name.clone(), model: m.brdf.id(), terms, ambient, delta }
             })
             .collect();
         let mut plan = Plan {

@@ -32,6 +32,7 @@ pub fn to_json(p: &Plan, with_hash: bool) -> Value {
             "model": m.model,
             "ambient": m.ambient,
             "terms": m.terms.iter().map(|t| json!({"name": t.name, "factor": t.factor, "how": how_json(&t.how)})).collect::<Vec<_>>(),
+            "specular_delta": m.delta.as_ref().map(|d| json!({"factor": d.factor, "rendered": d.rendered, "reason": d.reason})),
         })).collect::<Vec<_>>(),
         "shadow_rays": {
             "pairs": shadow_pairs,
@@ -87,6 +88,9 @@ pub fn to_text(p: &Plan) -> String {
                 },
             };
             let _ = writeln!(s, "    {:<12} [{}] {}", t.name, t.factor, how);
+        }
+        if let Some(d) = &m.delta {
+            let _ = writeln!(s, "    {:<12} [{}] delta lobe: {}", "specular", d.factor, d.reason);
         }
         if m.ambient {
             let what = if matches!(p.mode, SpectralMode::Rgb { .. }) { "linear sRGB" } else { "XYZ" };

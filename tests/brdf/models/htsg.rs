@@ -48,6 +48,7 @@ pub static ROW: Row = Row {
         ("σ0 → 0 leaves the mirror delta (ρ_s = F) and a/π only", smooth_limit),
         ("ρ_s + ∫ρ_dd cos dω = F(0°) at normal incidence for τ ≫ λ (total integrated scatter)", kirchhoff_total),
         ("scaling σ0, τ and λ together leaves f unchanged (constant η)", similarity),
+        ("g ≫ 1: ρ_dd → Cook-Torrance walter2007, Beckmann α = 2σ0/τ, Smith separable", geometric_optics),
     ],
 };
 
@@ -124,4 +125,44 @@ fn similarity() -> R {
         ensure(rel(x, y) < 1e-5 || (x < 1e-30 && y < 1e-30), || format!("{x} vs {y} at ({wi}, {wo})"))?;
     }
     Ok(())
+}
+
+/// For g ≫ 1 the series tends to e^{−a/g}/g, D to Beckmann's distribution with m = 2σ/τ, and
+/// ρ_dd to `F S D_Beckmann/(4 cosθ_i cosθ_r)`; away from grazing σ = σ0, and S is Smith's
+/// Beckmann shadowing times (1 − erfc(c)/2) ≈ 1.
+fn geometric_optics() -> R {
+    let lib = Library::new();
+    let cu = || ParamValue::Metal(lib.metal("Cu").unwrap());
+    let h = build("htsg", &[("metal", cu()), ("sigma0_um", f(1.0)), ("tau_um", f(10.0))]);
+    let ct = build(
+        "cook-torrance",
+        &[
+            ("fresnel", t("conductor")),
+            ("metal", cu()),
+            ("normalization", t("walter2007")),
+            ("masking", t("smith-separable")),
+            ("g1", t("exact")),
+            ("alpha", f(0.2)),
+        ],
+    );
+    let mut rng = Rng::new(33);
+    let mut n = 0;
+    for _ in 0..400 {
+        let wi = dir(rng.range(0.5, 1.0), rng.range(0.0, 6.3));
+        // near the mirror direction, where the lobe has its weight (g ≈ 250–2500 at 400 nm;
+        // toward grazing g falls and the O(1/g) terms of the limit reach 1 %)
+        let m = glam::Vec3::new(-wi.x, -wi.y, wi.z);
+        let wo = perturb(m, rng.range(0.0, 0.35), &mut rng);
+        if wo.z < 0.5 {
+            continue;
+        }
+        let (a, b) = (h.eval_one(wi, wo, 400.0) as f64, ct.eval_one(wi, wo, 400.0) as f64);
+        let peak = ct.eval_one(wi, m, 400.0) as f64;
+        if b < 1e-3 * peak {
+            continue;
+        }
+        n += 1;
+        ensure(rel(a, b) < 0.01, || format!("htsg {a} vs cook-torrance {b} at ({wi}, {wo})"))?;
+    }
+    ensure(n > 100, || format!("only {n} pairs compared"))
 }
