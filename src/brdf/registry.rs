@@ -326,6 +326,7 @@ pub fn models() -> &'static [ModelInfo] {
         super::ashikhmin_shirley::INFO,
         super::lafortune::INFO,
         super::strauss::INFO,
+        super::htsg::INFO,
     ];
     MODELS
 }
