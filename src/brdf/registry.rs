@@ -323,6 +323,8 @@ pub fn models() -> &'static [ModelInfo] {
         super::schlick::INFO,
         super::plastic::INFO,
         super::roughplastic::INFO,
+        super::lommel_seeliger::INFO,
+        super::hapke::INFO,
     ];
     MODELS
 }
