@@ -34,6 +34,7 @@ pub mod metal_params;
 pub mod microfacet;
 pub mod phong;
 pub mod plastic;
+pub mod poulin_fournier;
 pub mod registry;
 pub mod roughplastic;
 pub mod schlick;

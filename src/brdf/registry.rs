@@ -325,6 +325,7 @@ pub fn models() -> &'static [ModelInfo] {
         super::roughplastic::INFO,
         super::lommel_seeliger::INFO,
         super::hapke::INFO,
+        super::poulin_fournier::INFO,
     ];
     MODELS
 }
