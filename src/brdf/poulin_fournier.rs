@@ -275,8 +275,8 @@ impl Profile {
 
 /// 8-node Gauss–Legendre on [−1, 1]: (node, weight), symmetric pairs.
 const GL8: [(f64, f64); 4] = [
-    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
-    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
     (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
     (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
 ];
@@ -422,5 +422,143 @@ impl Brdf for PoulinFournier {
 
     fn diffuse_albedo(&self) -> Option<Spectrum> {
         Some(self.albedo.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brdf::{ParamValue, direction_deg};
+
+    fn model(set: &[(&str, f64)]) -> Arc<dyn Brdf> {
+        INFO.instantiate(set.iter().map(|(k, v)| (k.to_string(), ParamValue::Float(*v))).collect()).unwrap()
+    }
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn dir(&mut self) -> DVec3 {
+            let ct = self.next().max(1e-3);
+            let p = 2.0 * PI * self.next();
+            let st = (1.0 - ct * ct).sqrt();
+            DVec3::new(st * p.cos(), st * p.sin(), ct)
+        }
+    }
+
+    #[test]
+    fn interval_ends_are_where_shadowing_changes() {
+        // between consecutive derived ends the lit/visible predicate must not change
+        let mut rng = Lcg(7);
+        for _ in 0..300 {
+            let h = 0.05 + 0.95 * rng.next();
+            let a = (2.0 * h - h * h).sqrt();
+            let pr = Profile::new(h, 2.0 * a + 3.0 * rng.next());
+            let w = Proj::new(rng.dir());
+            let mut ends = Vec::new();
+            pr.arc_ends(&w, &mut ends);
+            let arc = Profile::pieces(-pr.psi_m, pr.psi_m, &mut ends.clone(), |_| true);
+            ends.retain(|&e| e > -pr.psi_m && e < pr.psi_m);
+            ends.extend([-pr.psi_m, pr.psi_m]);
+            ends.sort_by(f64::total_cmp);
+            assert_eq!(arc.len(), 1);
+            for seg in ends.windows(2).filter(|s| s[1] - s[0] > 1e-9) {
+                let at = |t: f64| pr.arc_clear(seg[0] + t * (seg[1] - seg[0]), &w);
+                let first = at(0.5);
+                assert!((1..64).all(|k| at(k as f64 / 64.0) == first), "arc {pr:?} {w:?} on {seg:?}");
+            }
+            let mut ends = Vec::new();
+            pr.floor_ends(&w, &mut ends);
+            ends.retain(|&e| e > pr.a && e < pr.d - pr.a);
+            ends.extend([pr.a, pr.d - pr.a]);
+            ends.sort_by(f64::total_cmp);
+            for seg in ends.windows(2).filter(|s| s[1] - s[0] > 1e-9) {
+                let at = |t: f64| pr.floor_clear(seg[0] + t * (seg[1] - seg[0]), &w);
+                let first = at(0.5);
+                assert!((1..64).all(|k| at(k as f64 / 64.0) == first), "floor {pr:?} {w:?} on {seg:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn highlight_quadrature_resolves_alpha_1e4() {
+        let b = PoulinFournier::new(1.0, 2.0, 0.0, Spectrum::Constant(0.0), Spectrum::Constant(1.0), 1e4);
+        // ω_o the mirror of ω_i about the arc's normal at ψ = 0.3: the highlight's centre
+        let wi = direction_deg(50.0, 80.0);
+        let nrm = Vec3::new(0.0, 0.3f32.sin(), 0.3f32.cos());
+        let wo = nrm * (2.0 * nrm.dot(wi)) - wi;
+        let i = Proj::new(b.to_frame(wi));
+        let o = Proj::new(b.to_frame(wo));
+        let (p, q) = (-1.2, 1.3);
+        let got = b.specular_arc(&i, &o, p, q);
+        let n = 2_000_000;
+        let io = i.w.dot(o.w);
+        let fine: f64 = (0..n)
+            .map(|k| {
+                let psi = p + (q - p) * (k as f64 + 0.5) / n as f64;
+                let (ni, no) = (i.dot_n(psi), o.dot_n(psi));
+                ni * no * b.phong_pow(ni, no, io)
+            })
+            .sum::<f64>()
+            * (q - p)
+            / n as f64;
+        assert!(fine > 1e-4, "the highlight must lie on the arc: {fine}");
+        assert!((got - fine).abs() < 1e-6 * fine, "{got} vs {fine}");
+    }
+
+    #[test]
+    fn flat_limits_are_the_base_phong() {
+        let base = crate::brdf::lookup("phong-normalized").unwrap();
+        let phong = base
+            .instantiate(vec![
+                ("albedo".into(), ParamValue::Float(0.4)),
+                ("ks".into(), ParamValue::Float(0.5)),
+                ("alpha".into(), ParamValue::Float(12.0)),
+            ])
+            .unwrap();
+        for set in [[("height", 1e-3), ("spacing", 2.0)], [("height", 1.0), ("spacing", 1000.0)]] {
+            let mut s = set.to_vec();
+            s.extend([("albedo", 0.4), ("ks", 0.5), ("alpha", 12.0)]);
+            let b = model(&s);
+            for (wi, wo) in
+                [((30.0, 0.0), (30.0, 180.0)), ((60.0, 90.0), (20.0, 300.0)), ((0.0, 0.0), (45.0, 45.0))]
+            {
+                let (wi, wo) = (direction_deg(wi.0, wi.1), direction_deg(wo.0, wo.1));
+                let (a, e) = (b.eval_one(wi, wo, 550.0), phong.eval_one(wi, wo, 550.0));
+                assert!((a - e).abs() < 5e-3 * e, "{set:?}: {a} vs {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn anisotropic_with_the_symmetries_of_the_cylinders() {
+        let b = model(&[("height", 1.0), ("spacing", 2.2), ("alpha", 30.0)]);
+        let f = |ti, pi, to, po| b.eval_one(direction_deg(ti, pi), direction_deg(to, po), 550.0);
+        // mirror y → −y and the half turn about z map the surface onto itself
+        for (ti, pi, to, po) in [(60.0, 70.0, 40.0, 200.0), (80.0, 95.0, 30.0, 300.0)] {
+            let v = f(ti, pi, to, po);
+            assert!((v - f(ti, -pi, to, -po)).abs() < 1e-5 * v);
+            assert!((v - f(ti, pi + 180.0, to, po + 180.0)).abs() < 1e-5 * v);
+        }
+        // light at 60° across vs along the axes, mirror view
+        let (across, along) = (f(60.0, 90.0, 60.0, 270.0), f(60.0, 0.0, 60.0, 180.0));
+        assert!(along > 1.5 * across, "along {along} vs across {across}");
+        // rotating the axes rotates the lobe
+        let r = model(&[("height", 1.0), ("spacing", 2.2), ("alpha", 30.0), ("axis_deg", 90.0)]);
+        let g = r.eval_one(direction_deg(60.0, 90.0), direction_deg(60.0, 270.0), 550.0);
+        assert!((g - along).abs() < 1e-5 * along, "{g} vs {along}");
+    }
+
+    #[test]
+    fn overlapping_cylinders_are_rejected() {
+        let e = INFO
+            .instantiate(vec![
+                ("height".into(), ParamValue::Float(1.0)),
+                ("spacing".into(), ParamValue::Float(1.9)),
+            ])
+            .unwrap_err();
+        assert!(e.to_string().contains("overlap"), "{e}");
     }
 }
