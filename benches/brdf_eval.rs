@@ -1,6 +1,7 @@
 //! `cargo bench --bench brdf_eval`: evaluations per second of every registered BRDF model (with
 //! its default parameters; `cook-torrance` also as a conductor (Cu), in Mitsuba's preset, with
-//! Walter's GGX and with the paper's slope mixture + Schlick) for N = 4, 8 and 16 wavelengths per
+//! Walter's GGX and with the paper's slope mixture + Schlick; `hapke` with the 1981 H-function and the
+//! two-term phase function; `poulin-fournier` with α = 10⁴ and with a floor between the cylinders) for N = 4, 8 and 16 wavelengths per
 //! call, and the construction time of `roughplastic` (its coating tables). One "evaluation" is one `eval_lanes` call (one direction pair, N
 //! wavelengths); the λ-rate is N times it. Median of 7 timed passes over 4096 random direction
 //! pairs in the upper hemisphere after a warm-up pass, one thread. New models appear here
@@ -72,6 +73,26 @@ fn main() {
         if let Ok(b) = metal_params::instantiate(ct, text(kv), &lib, None) {
             list.push((name.into(), b));
         }
+    }
+    // non-default variants of the planetary and cylinder models (floats and names)
+    let mixed = |kv: &[(&str, &str)]| -> Vec<(String, ParamValue)> {
+        kv.iter()
+            .map(|(k, v)| {
+                let val = v
+                    .parse::<f64>()
+                    .map(ParamValue::Float)
+                    .unwrap_or_else(|_| ParamValue::Text(v.to_string()));
+                (k.to_string(), val)
+            })
+            .collect()
+    };
+    for (id, name, kv) in [
+        ("hapke", "hapke h_function=hapke1981", &[("h_function", "hapke1981")][..]),
+        ("hapke", "hapke phase=hg2", &[("phase", "hg2"), ("b", "0.3"), ("c", "0.5")][..]),
+        ("poulin-fournier", "poulin-fournier alpha=1e4", &[("alpha", "1e4")][..]),
+        ("poulin-fournier", "poulin-fournier h=0.5 d=3 (floor)", &[("height", "0.5"), ("spacing", "3")][..]),
+    ] {
+        list.push((name.into(), lookup(id).unwrap().instantiate(mixed(kv)).expect("variant builds")));
     }
     println!(
         "evaluations per second (one direction pair, N wavelengths each), median of 7 passes over 4096 pairs"
