@@ -50,8 +50,9 @@
 //!
 //! so the arc's interval ends are ψ = β + asin(s d cosβ ∓ 1) and ψ = β ± acos(s d sinβ), plus the
 //! self-shadowing terminator ψ = β ± π/2 (n·ω > 0); on the floor, P = (y, 0) between the
-//! cylinders at 0 and d, the ends are y = c − (±1 + z_c sinβ)/cosβ and y = c + z_c cotβ for
-//! the occluder at c = d (β > 0) or c = 0 (β < 0). Lit ∩ visible is found by sorting the ends of
+//! cylinders at 0 and d, the ends are y = c − (±1 + z_c sinβ)/cosβ for the occluder at c = d
+//! (β > 0) or c = 0 (β < 0) (the centre-ahead end y = c + z_c cotβ falls on the floor only when
+//! |β| < π/2 − ψ_m, where there is no shadow at all). Lit ∩ visible is found by sorting the ends of
 //! ω_i's and ω_o's conditions and testing each piece at its midpoint (the conditions are constant
 //! between ends), so the intervals are exact.
 //!
@@ -246,11 +247,10 @@ impl Profile {
         let b = w.beta;
         let c = if b >= 0.0 { self.d } else { 0.0 };
         let (s, co) = b.sin_cos();
+        // the centre-ahead end y = c + z_c cotβ is never needed: it lies on the floor only for
+        // |β| < π/2 − ψ_m, where the tangent condition already leaves no shadow (sin|β| < −z_c)
         for k in [-1.0, 1.0] {
             out.push(c - (k + self.zc * s) / co);
-        }
-        if s != 0.0 {
-            out.push(c + self.zc * co / s);
         }
     }
 
