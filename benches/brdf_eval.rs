@@ -1,7 +1,8 @@
 //! `cargo bench --bench brdf_eval`: evaluations per second of every registered BRDF model (with
 //! its default parameters; `cook-torrance` also as a conductor (Cu), in Mitsuba's preset, with
-//! Walter's GGX and with the paper's slope mixture + Schlick; `hapke` with the 1981 H-function and the
-//! two-term phase function; `poulin-fournier` with α = 10⁴ and with a floor between the cylinders) for N = 4, 8 and 16 wavelengths per
+//! Walter's GGX and with the paper's slope mixture + Schlick; Ashikhmin-Shirley, Lafortune,
+//! Strauss, Hapke (1981 H-function, two-term phase function) and Poulin-Fournier (α = 10⁴, a floor
+//! between the cylinders) in their non-default variants) for N = 4, 8 and 16 wavelengths per
 //! call, and the construction time of `roughplastic` (its coating tables). One "evaluation" is one `eval_lanes` call (one direction pair, N
 //! wavelengths); the λ-rate is N times it. Median of 7 timed passes over 4096 random direction
 //! pairs in the upper hemisphere after a warm-up pass, one thread. New models appear here
@@ -14,6 +15,7 @@ use std::time::Instant;
 use glam::Vec3;
 use prism::brdf::{Brdf, ParamValue, lookup, metal_params, models};
 use prism::spectrum::metals::Library;
+use prism::spectrum::{OutOfRange, Spectrum, Tabulated};
 
 fn pairs(n: usize) -> Vec<(Vec3, Vec3)> {
     let mut s = 0x9E37_79B9_7F4A_7C15u64;
@@ -48,6 +50,9 @@ fn rate<const N: usize>(m: &dyn Brdf, pairs: &[(Vec3, Vec3)]) -> f64 {
     runs[runs.len() / 2]
 }
 
+/// (row name, model id, parameters).
+type Variant = (&'static str, &'static str, Vec<(&'static str, ParamValue)>);
+
 fn main() {
     let lib = Library::new();
     let p = pairs(4096);
@@ -74,25 +79,50 @@ fn main() {
             list.push((name.into(), b));
         }
     }
-    // non-default variants of the planetary and cylinder models (floats and names)
-    let mixed = |kv: &[(&str, &str)]| -> Vec<(String, ParamValue)> {
-        kv.iter()
-            .map(|(k, v)| {
-                let val = v
-                    .parse::<f64>()
-                    .map(ParamValue::Float)
-                    .unwrap_or_else(|_| ParamValue::Text(v.to_string()));
-                (k.to_string(), val)
-            })
-            .collect()
+    // non-default variants of Ashikhmin-Shirley, Lafortune, Strauss, Hapke and Poulin-Fournier
+    let num = ParamValue::Float;
+    let ramp = |a: f64, b: f64| {
+        ParamValue::Spectrum(Spectrum::tabulated(
+            Tabulated::new(vec![400.0, 700.0], vec![a, b], OutOfRange::Clamp).expect("two knots"),
+        ))
     };
-    for (id, name, kv) in [
-        ("hapke", "hapke h_function=hapke1981", &[("h_function", "hapke1981")][..]),
-        ("hapke", "hapke phase=hg2", &[("phase", "hg2"), ("b", "0.3"), ("c", "0.5")][..]),
-        ("poulin-fournier", "poulin-fournier alpha=1e4", &[("alpha", "1e4")][..]),
-        ("poulin-fournier", "poulin-fournier h=0.5 d=3 (floor)", &[("height", "0.5"), ("spacing", "3")][..]),
-    ] {
-        list.push((name.into(), lookup(id).unwrap().instantiate(mixed(kv)).expect("variant builds")));
+    let retro =
+        [("lobe2_cx", num(0.9)), ("lobe2_cy", num(0.9)), ("lobe2_cz", num(0.9)), ("lobe2_rho", num(0.5))];
+    let variants: Vec<Variant> = vec![
+        (
+            "ashikhmin-shirley fresnel=conductor(Cu)",
+            "ashikhmin-shirley",
+            vec![("fresnel", ParamValue::Text("conductor".into()))],
+        ),
+        (
+            "ashikhmin-shirley nu=10 nv=1000 rs(λ)",
+            "ashikhmin-shirley",
+            vec![("nu", num(10.0)), ("nv", num(1000.0)), ("rs", ramp(0.05, 0.4))],
+        ),
+        ("lafortune 2 lobes, scalar n", "lafortune", retro.to_vec()),
+        (
+            "lafortune 2 lobes, n(λ) (λ inside)",
+            "lafortune",
+            [retro.to_vec(), vec![("lobe1_n", ramp(10.0, 200.0))]].concat(),
+        ),
+        ("strauss metal m=1 s=0.8", "strauss", vec![("metalness", num(1.0)), ("smoothness", num(0.8))]),
+        ("hapke h_function=hapke1981", "hapke", vec![("h_function", ParamValue::Text("hapke1981".into()))]),
+        (
+            "hapke phase=hg2",
+            "hapke",
+            vec![("phase", ParamValue::Text("hg2".into())), ("b", num(0.3)), ("c", num(0.5))],
+        ),
+        ("poulin-fournier alpha=1e4", "poulin-fournier", vec![("alpha", num(1e4))]),
+        (
+            "poulin-fournier h=0.5 d=3 (floor)",
+            "poulin-fournier",
+            vec![("height", num(0.5)), ("spacing", num(3.0))],
+        ),
+    ];
+    for (name, id, kv) in variants {
+        let given = kv.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+        let b = metal_params::instantiate(lookup(id).unwrap(), given, &lib, None).expect("variant builds");
+        list.push((name.into(), b));
     }
     println!(
         "evaluations per second (one direction pair, N wavelengths each), median of 7 passes over 4096 pairs"

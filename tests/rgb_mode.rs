@@ -1,4 +1,4 @@
-//! The `rgb` comparison mode (issue [6/14]): Mitsuba 3 `scalar_rgb`'s reductions of spectral
+//! The `rgb` comparison mode: Mitsuba 3 `scalar_rgb`'s reductions of spectral
 //! inputs, closed-form Lambert renders in `rgb` and `rgb:point`, the RGB-vs-spectral gap on the
 //! default scene, and a copper scene against Mitsuba 3.9.1 `scalar_rgb` itself
 //! (`tests/fixtures/mitsuba/rgb_copper.*`, made by `tools/mitsuba/rgb_copper.py`).
@@ -9,7 +9,7 @@ use std::path::Path;
 use glam::{DVec3, Vec3};
 use prism::brdf::ParamValue;
 use prism::colour::image::{DeltaEStats, RgbImageView, image_delta_e};
-use prism::render::rgb::{LANES, Reduction, RgbData, reduce};
+use prism::render::rgb::{LANES, Reduction, RgbData, RgbPlan, reduce};
 use prism::render::{self, RenderOptions, RenderOutput};
 use prism::scene::{self, Scene, SpectralMode};
 use prism::spectrum::metals::Library;
@@ -268,7 +268,7 @@ fn term_path_equals_eval_lanes_for_every_rebuilt_brdf() {
     let mut checked = 0;
     for sc in [&default, &copper] {
         for point in [false, true] {
-            let data = RgbData::new(sc, point).unwrap();
+            let data = RgbData::new(sc, &RgbPlan::new(sc, point)).unwrap();
             for m in 0..sc.materials.len() {
                 let (brdf, terms) = data.material_brdf(m);
                 let mut u = 0.5f64;
