@@ -26,8 +26,8 @@
 //!   narrow surge accurate near g = 0 (no `acos`).
 //! * Ambartsumian–Chandrasekhar H-function of isotropic scatterers, γ = √(1 − w):
 //!   `h_function = hapke2002` (default): the improved approximation of Hapke's 1993 book used in
-//!   the 2002 paper, `H(x) = [1 − w x (r₀ + (1 − 2r₀x)/2 · ln((1+x)/x))]⁻¹`, r₀ = (1−γ)/(1+γ)
-//!   ; `hapke1981`: `H(x) = (1 + 2x)/(1 + 2γx)`. Against the exact H of Chandrasekhar's integral
+//!   the 2002 paper, `H(x) = [1 − w x (r₀ + (1 − 2r₀x)/2 · ln((1+x)/x))]⁻¹`, r₀ = (1−γ)/(1+γ);
+//!   `hapke1981`: `H(x) = (1 + 2x)/(1 + 2γx)`. Against the exact H of Chandrasekhar's integral
 //!   equation (solved in `tools/oracles/planetary_oracle.py`; H(1) = 2.90781 for w = 1 as in
 //!   Chandrasekhar's 1950 table) on x ∈ {0, 10⁻³, …, 1} × w ∈ {0.1, …, 0.99, 1} the largest
 //!   relative errors are 0.96 % (hapke2002, w = 0.99, x = 1) and 3.95 % (hapke1981, w = 0.99,
@@ -80,7 +80,7 @@ pub const INFO: ModelInfo = ModelInfo {
             "h_function",
             H_FUNCTIONS,
             "hapke2002",
-            "H(x): hapke2002 = the improved approximation (Hapke 1993/2002, error ≤ 0.8 %), hapke1981 = (1+2x)/(1+2γx)",
+            "H(x): hapke2002 = the improved approximation (Hapke 1993/2002, error < 1 %), hapke1981 = (1+2x)/(1+2γx)",
         ),
         ParamSpec::float("b0", 1.0, "1", (0.0, 10.0), "B₀, amplitude of the shadow-hiding opposition surge"),
         ParamSpec::float(
