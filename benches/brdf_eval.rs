@@ -1,7 +1,8 @@
 //! `cargo bench --bench brdf_eval`: evaluations per second of every registered BRDF model (with
 //! its default parameters; `cook-torrance` also as a conductor (Cu), in Mitsuba's preset, with
-//! Walter's GGX and with the paper's slope mixture + Schlick; Ashikhmin-Shirley, Lafortune and
-//! Strauss in their non-default variants) for N = 4, 8 and 16 wavelengths per
+//! Walter's GGX and with the paper's slope mixture + Schlick; Ashikhmin-Shirley, Lafortune,
+//! Strauss, Hapke (1981 H-function, two-term phase function) and Poulin-Fournier (α = 10⁴, a floor
+//! between the cylinders) in their non-default variants) for N = 4, 8 and 16 wavelengths per
 //! call, and the construction time of `roughplastic` (its coating tables). One "evaluation" is one `eval_lanes` call (one direction pair, N
 //! wavelengths); the λ-rate is N times it. Median of 7 timed passes over 4096 random direction
 //! pairs in the upper hemisphere after a warm-up pass, one thread. New models appear here
@@ -78,7 +79,7 @@ fn main() {
             list.push((name.into(), b));
         }
     }
-    // non-default variants of Ashikhmin-Shirley, Lafortune and Strauss
+    // non-default variants of Ashikhmin-Shirley, Lafortune, Strauss, Hapke and Poulin-Fournier
     let num = ParamValue::Float;
     let ramp = |a: f64, b: f64| {
         ParamValue::Spectrum(Spectrum::tabulated(
@@ -105,6 +106,18 @@ fn main() {
             [retro.to_vec(), vec![("lobe1_n", ramp(10.0, 200.0))]].concat(),
         ),
         ("strauss metal m=1 s=0.8", "strauss", vec![("metalness", num(1.0)), ("smoothness", num(0.8))]),
+        ("hapke h_function=hapke1981", "hapke", vec![("h_function", ParamValue::Text("hapke1981".into()))]),
+        (
+            "hapke phase=hg2",
+            "hapke",
+            vec![("phase", ParamValue::Text("hg2".into())), ("b", num(0.3)), ("c", num(0.5))],
+        ),
+        ("poulin-fournier alpha=1e4", "poulin-fournier", vec![("alpha", num(1e4))]),
+        (
+            "poulin-fournier h=0.5 d=3 (floor)",
+            "poulin-fournier",
+            vec![("height", num(0.5)), ("spacing", num(3.0))],
+        ),
     ];
     for (name, id, kv) in variants {
         let given = kv.into_iter().map(|(k, v)| (k.to_string(), v)).collect();

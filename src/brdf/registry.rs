@@ -327,6 +327,9 @@ pub fn models() -> &'static [ModelInfo] {
         super::lafortune::INFO,
         super::strauss::INFO,
         super::htsg::INFO,
+        super::lommel_seeliger::INFO,
+        super::hapke::INFO,
+        super::poulin_fournier::INFO,
     ];
     MODELS
 }
