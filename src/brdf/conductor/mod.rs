@@ -99,6 +99,65 @@ macro_rules! inv_scale {
     }};
 }
 
+/// The arithmetic both precisions share.
+trait Real:
+    Copy
+    + PartialOrd
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+{
+    const ZERO: Self;
+    const HALF: Self;
+    const ONE: Self;
+    fn abs(self) -> Self;
+    fn sqrt(self) -> Self;
+    fn min(self, o: Self) -> Self;
+}
+
+macro_rules! real {
+    ($t:ty) => {
+        impl Real for $t {
+            const ZERO: Self = 0.0;
+            const HALF: Self = 0.5;
+            const ONE: Self = 1.0;
+            #[inline(always)]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline(always)]
+            fn min(self, o: Self) -> Self {
+                <$t>::min(self, o)
+            }
+        }
+    };
+}
+real!(f32);
+real!(f64);
+
+/// R_s and R_p from the scaled inputs, in either precision: the formula once, the precision's
+/// own conditioning (how t1 and h = a² + b² = √(t1² + p²) were formed) left to the caller. Of a²
+/// and b² only the larger is a sum, ½(h + |t1|); the smaller is p²/(2(h + |t1|)) (a²b² = p²/4).
+#[inline(always)]
+fn reflectances<T: Real>(c: T, cs: T, inv_s: T, t1: T, h: T, p: T) -> (T, T) {
+    let d = h + t1.abs(); // the larger of 2a², 2b²
+    let small = if d > T::ZERO { T::HALF * p * (p / d) } else { T::ZERO };
+    let (a2, b2) = if t1 >= T::ZERO { (T::HALF * d, small) } else { (small, T::HALF * d) };
+    let a = a2.sqrt();
+    let den_s = (a + cs) * (a + cs) + b2;
+    let rs = if den_s > T::ZERO { ((a - cs) * (a - cs) + b2) / den_s } else { T::ONE };
+    let s2 = (T::ONE - c) * (T::ONE + c) * inv_s;
+    let (ac, bc2) = (a * c, b2 * c * c);
+    let den_p = (ac + s2) * (ac + s2) + bc2;
+    let ratio = if den_p > T::ZERO { ((ac - s2) * (ac - s2) + bc2) / den_p } else { T::ONE };
+    (rs.min(T::ONE), (rs * ratio).min(T::ONE))
+}
+
 /// R_s and R_p, f64 reference (real form, `hypot`).
 pub fn conductor_polarized_f64(cos_theta: f64, n: f64, k: f64) -> Polarized<f64> {
     let c = clamp_cos(cos_theta);
@@ -111,22 +170,8 @@ pub fn conductor_polarized_f64(cos_theta: f64, n: f64, k: f64) -> Polarized<f64>
     let t1 = t1_f64(n, k, c, inv_s);
     let p = 2.0 * (n * k).abs();
     let h = t1.hypot(p); // a² + b²
-    // a² = ½(h + t1), b² = ½(h − t1); the smaller one from a²b² = p²/4
-    let (a2, b2) = if t1 >= 0.0 {
-        let d = h + t1;
-        (0.5 * d, if d > 0.0 { 0.5 * p * (p / d) } else { 0.0 })
-    } else {
-        let d = h - t1;
-        (0.5 * p * (p / d), 0.5 * d)
-    };
-    let a = a2.sqrt();
-    let den_s = (a + cs) * (a + cs) + b2;
-    let rs = if den_s > 0.0 { ((a - cs) * (a - cs) + b2) / den_s } else { 1.0 };
-    let s2 = (1.0 - c) * (1.0 + c) * inv_s;
-    let (ac, bc2) = (a * c, b2 * c * c);
-    let den_p = (ac + s2) * (ac + s2) + bc2;
-    let ratio = if den_p > 0.0 { ((ac - s2) * (ac - s2) + bc2) / den_p } else { 1.0 };
-    Polarized { rs: rs.min(1.0), rp: (rs * ratio).min(1.0) }
+    let (rs, rp) = reflectances(c, cs, inv_s, t1, h, p);
+    Polarized { rs, rp }
 }
 
 /// Unpolarised R, f64 reference.
@@ -147,17 +192,7 @@ pub fn conductor_polarized_f32(cos_theta: f32, n: f32, k: f32) -> Polarized<f32>
     let p = 2.0 * (n * k).abs();
     // |t1|, p ≤ 2^34 after scaling: the squares cannot overflow
     let h = (t1 * t1 + p * p).sqrt();
-    let d = h + t1.abs(); // the larger of 2a², 2b²
-    let small = if d > 0.0 { 0.5 * p * (p / d) } else { 0.0 };
-    let (a2, b2) = if t1 >= 0.0 { (0.5 * d, small) } else { (small, 0.5 * d) };
-    let a = a2.sqrt();
-    let den_s = (a + cs) * (a + cs) + b2;
-    let rs = if den_s > 0.0 { ((a - cs) * (a - cs) + b2) / den_s } else { 1.0 };
-    let s2 = (1.0 - c) * (1.0 + c) * inv_s;
-    let (ac, bc2) = (a * c, b2 * c * c);
-    let den_p = (ac + s2) * (ac + s2) + bc2;
-    let ratio = if den_p > 0.0 { ((ac - s2) * (ac - s2) + bc2) / den_p } else { 1.0 };
-    let (rs, rp) = (rs.min(1.0), (rs * ratio).min(1.0));
+    let (rs, rp) = reflectances(c, cs, inv_s, t1, h, p);
     if vacuum { Polarized { rs: 0.0, rp: 0.0 } } else { Polarized { rs, rp } }
 }
 
@@ -478,133 +513,4 @@ impl ScalarSpectral for ConductorFresnel {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::spectrum::Tabulated;
-
-    #[test]
-    fn normal_incidence_and_grazing() {
-        for &(n, k) in &[(0.27, 3.41), (1.5, 0.0), (0.5, 0.0), (2.0, 10.0), (0.01, 0.0)] {
-            let r0 = normal_incidence(n, k);
-            assert!((conductor_f64(1.0, n, k) - r0).abs() < 1e-15, "{n} {k}");
-            assert!((conductor_f32(1.0, n as f32, k as f32) as f64 - r0).abs() < 1e-6);
-            assert_eq!(conductor_f64(0.0, n, k), 1.0);
-            assert_eq!(conductor_f32(0.0, n as f32, k as f32), 1.0);
-        }
-    }
-
-    #[test]
-    fn vacuum_is_zero_everywhere_and_clamping() {
-        for c in [0.0, 1e-7, 0.3, 1.0, -2.0, 5.0, f64::NAN] {
-            assert_eq!(conductor_f64(c, 1.0, 0.0), 0.0);
-            assert_eq!(conductor_f32(c as f32, 1.0, 0.0), 0.0);
-            assert_eq!(conductor_complex(c, 1.0, 0.0), 0.0);
-        }
-        assert_eq!(conductor_f64(-0.5, 0.2, 3.0), conductor_f64(0.0, 0.2, 3.0));
-        assert_eq!(conductor_f64(1.5, 0.2, 3.0), conductor_f64(1.0, 0.2, 3.0));
-        assert_eq!(conductor_f64(f64::NAN, 0.2, 3.0), 1.0);
-    }
-
-    #[test]
-    fn dielectric_total_reflection_and_brewster() {
-        // n < 1, k = 0: total reflection below the critical angle cosθ_c = √(1 − n²)
-        let n = 0.5f64;
-        let cc = (1.0 - n * n).sqrt();
-        for c in [0.0, 0.1, 0.5, cc - 1e-6] {
-            assert_eq!(conductor_f64(c, n, 0.0), 1.0, "{c}");
-            assert_eq!(conductor_f32(c as f32, n as f32, 0.0), 1.0, "{c}");
-        }
-        assert!(conductor_f64(cc + 1e-3, n, 0.0) < 1.0);
-        // n = 1.5: R_p vanishes at Brewster's angle tanθ_B = n
-        let cb = 1.0 / (1.0 + 1.5f64 * 1.5).sqrt();
-        assert!(conductor_polarized_f64(cb, 1.5, 0.0).rp < 1e-30);
-    }
-
-    #[test]
-    fn no_nan_for_extreme_finite_inputs() {
-        let vals = [0.0, 1e-45, 1e-30, 1e-7, 0.5, 1.0, 1.0 + 1e-7, 3.0, 1e4, 7e4, 1e10, 1e19, 1e30, 3.4e38];
-        let cs = [0.0, 1e-38, 1e-7, 0.5, 1.0 - 6e-8, 1.0];
-        for &n in &vals {
-            for &k in &vals {
-                for &c in &cs {
-                    for (n, k) in [(n, k), (-n, k), (n, -k)] {
-                        let p = conductor_polarized_f32(c as f32, n as f32, k as f32);
-                        let q = conductor_polarized_f64(c, n, k);
-                        for v in [p.rs as f64, p.rp as f64, q.rs, q.rp] {
-                            assert!((0.0..=1.0).contains(&v), "n {n} k {k} c {c}: {p:?} {q:?}");
-                        }
-                        // huge inputs go through the scaled path; it agrees with f64 until
-                        // squares of c/|η| underflow f32
-                        let (nf, kf) = (n as f32 as f64, k as f32 as f64);
-                        if c >= 1e-7 || nf.abs().max(kf.abs()) < 1e10 {
-                            let r = conductor_f64(c as f32 as f64, nf, kf);
-                            assert!((p.unpolarized() as f64 - r).abs() < 2e-6, "n {n} k {k} c {c}");
-                        }
-                    }
-                }
-            }
-        }
-        let big = conductor_polarized_f64(0.0, 1e300, 1e300);
-        assert!(big.rs == 1.0 && big.rp == 1.0);
-        assert!(conductor_f64(0.5, 1e300, 0.0).is_finite());
-    }
-
-    #[test]
-    fn approximations_meet_the_exact_value_at_the_ends() {
-        for &(n, k) in &[(0.27, 3.41), (1.1, 2.5), (0.05, 4.0)] {
-            let r0 = normal_incidence(n, k);
-            assert!((lazanyi_szirmay_kalos(1.0, n, k) - r0).abs() < 1e-15);
-            assert!((schlick_conductor(1.0, n, k) - r0).abs() < 1e-15);
-            assert!((lazanyi_szirmay_kalos(0.0, n, k) - 1.0).abs() < 1e-15);
-            assert_eq!(schlick_conductor(0.0, n, k), 1.0);
-            assert!((lazanyi_szirmay_kalos(1.0 / 7.0, n, k) - conductor_f64(1.0 / 7.0, n, k)).abs() < 1e-15);
-            for c in [0.0, 0.1, 0.3, 0.6, 0.9, 1.0] {
-                // the LSK base term is Schlick with the exact F0
-                assert!((lazanyi_szirmay_kalos_base(c, n, k) - schlick_conductor(c, n, k)).abs() < 1e-15);
-                // off at intermediate angles by a few 1e-3 (LSK) and a few 1e-2 (Schlick), LSK
-                // never more than Schlick: largest |LSK − exact| measured 7.72e-3 at (0.27, 3.41),
-                // c = 0.3; largest |Schlick − exact| 3.37e-2 at (1.1, 2.5), c = 0.1
-                let e = conductor_f64(c, n, k);
-                let (lsk, schlick) =
-                    ((lazanyi_szirmay_kalos(c, n, k) - e).abs(), (schlick_conductor(c, n, k) - e).abs());
-                assert!(
-                    lsk < 8e-3 && schlick < 3.5e-2,
-                    "{n} {k} {c}: LSK error {lsk:e}, Schlick error {schlick:e}"
-                );
-                assert!(lsk <= schlick, "{n} {k} {c}: LSK error {lsk:e} above Schlick's {schlick:e}");
-            }
-        }
-    }
-
-    #[test]
-    fn scalar_spectral_lanes_match_f64() {
-        let t = |v: Vec<f64>| {
-            Spectrum::tabulated(Tabulated::new(vec![400.0, 500.0, 700.0], v, OutOfRange::Clamp).unwrap())
-        };
-        let ior =
-            Arc::new(ComplexIor { id: "test".into(), n: t(vec![1.2, 0.9, 0.2]), k: t(vec![2.0, 2.6, 4.0]) });
-        let f = ConductorFresnel::new(ior);
-        let lambda = [380.0f32, 400.0, 450.0, 555.5, 700.0, 800.0];
-        let mut out = [0.0; 6];
-        for x in [0.0f32, 0.2, 0.7, 1.0] {
-            f.eval_lanes(x, &lambda, &mut out);
-            for (o, &l) in out.iter().zip(&lambda) {
-                assert!((*o as f64 - f.eval(x as f64, l as f64)).abs() < 1e-6, "{x} {l}");
-            }
-        }
-        assert_eq!(f.describe(), "conductor-fresnel(test)");
-        // zero-outside spectra (Mitsuba semantics): n = k = 0 outside, a perfect mirror
-        let z = |v: Vec<f64>| {
-            Spectrum::tabulated(Tabulated::new(vec![400.0, 700.0], v, OutOfRange::Zero).unwrap())
-        };
-        let f = ConductorFresnel::new(Arc::new(ComplexIor {
-            id: "z".into(),
-            n: z(vec![1.2, 0.2]),
-            k: z(vec![2.0, 4.0]),
-        }));
-        f.eval_lanes(0.5, &[399.0, 400.0, 700.0, 701.0], &mut out[..4]);
-        assert_eq!(out[0], 1.0);
-        assert_eq!(out[3], 1.0);
-        assert!((out[1] as f64 - conductor_f64(0.5, 1.2, 2.0)).abs() < 1e-6);
-    }
-}
+mod tests;
