@@ -40,6 +40,8 @@ pub mod lambert;
 pub mod lommel_seeliger;
 pub mod metal_params;
 pub mod microfacet;
+pub mod minnaert;
+pub mod oren_nayar;
 pub mod phong;
 pub mod plastic;
 pub mod poulin_fournier;
@@ -48,6 +50,7 @@ pub mod roughplastic;
 pub mod schlick;
 pub mod strauss;
 pub mod torrance_sparrow;
+pub mod ward;
 
 use std::fmt::Debug;
 use std::sync::Arc;

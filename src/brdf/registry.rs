@@ -330,6 +330,9 @@ pub fn models() -> &'static [ModelInfo] {
         super::lommel_seeliger::INFO,
         super::hapke::INFO,
         super::poulin_fournier::INFO,
+        super::ward::INFO,
+        super::oren_nayar::INFO,
+        super::minnaert::INFO,
     ];
     MODELS
 }
