@@ -1,8 +1,9 @@
 //! `cargo bench --bench brdf_eval`: evaluations per second of every registered BRDF model (with
 //! its default parameters; `cook-torrance` also as a conductor (Cu), in Mitsuba's preset, with
 //! Walter's GGX and with the paper's slope mixture + Schlick; Ashikhmin-Shirley, Lafortune,
-//! Strauss, Hapke (1981 H-function, two-term phase function) and Poulin-Fournier (α = 10⁴, a floor
-//! between the cylinders) in their non-default variants) for N = 4, 8 and 16 wavelengths per
+//! Strauss, Hapke (1981 H-function, two-term phase function), Poulin-Fournier (α = 10⁴, a floor
+//! between the cylinders), Ward (dur2006, gmd2010) and Oren-Nayar (full) in their non-default
+//! variants) for N = 4, 8 and 16 wavelengths per
 //! call, and the construction time of `roughplastic` (its coating tables). One "evaluation" is one `eval_lanes` call (one direction pair, N
 //! wavelengths); the λ-rate is N times it. Median of 7 timed passes over 4096 random direction
 //! pairs in the upper hemisphere after a warm-up pass, one thread. New models appear here
@@ -79,7 +80,8 @@ fn main() {
             list.push((name.into(), b));
         }
     }
-    // non-default variants of Ashikhmin-Shirley, Lafortune, Strauss, Hapke and Poulin-Fournier
+    // non-default variants of Ashikhmin-Shirley, Lafortune, Strauss, Hapke, Poulin-Fournier, Ward
+    // and Oren-Nayar
     let num = ParamValue::Float;
     let ramp = |a: f64, b: f64| {
         ParamValue::Spectrum(Spectrum::tabulated(
@@ -118,6 +120,9 @@ fn main() {
             "poulin-fournier",
             vec![("height", num(0.5)), ("spacing", num(3.0))],
         ),
+        ("ward variant=dur2006", "ward", vec![("variant", ParamValue::Text("dur2006".into()))]),
+        ("ward variant=gmd2010", "ward", vec![("variant", ParamValue::Text("gmd2010".into()))]),
+        ("oren-nayar variant=full", "oren-nayar", vec![("variant", ParamValue::Text("full".into()))]),
     ];
     for (name, id, kv) in variants {
         let given = kv.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
