@@ -53,6 +53,7 @@ fn check_pixels(modes: &[(SpectralMode, u32, u64)]) {
         let plan = Plan::build(&sc);
         let mut exact_sc = sc.clone();
         exact_sc.settings.spectral = SpectralMode::Grid { step: 1 };
+        let exact_plan = Plan::build(&exact_sc);
         let (mut s1, mut s2) = (vec![DVec3::ZERO; pixels.len()], vec![DVec3::ZERO; pixels.len()]);
         let mut exact = vec![DVec3::ZERO; pixels.len()];
         for r in 0..runs {
@@ -60,7 +61,8 @@ fn check_pixels(modes: &[(SpectralMode, u32, u64)]) {
             exact_sc.settings.seed = 1000 + r;
             let ctx = Context::new(&sc, &world, &plan).unwrap();
             // one sample per pixel sits at the pixel centre whatever the seed
-            let exact_ctx = (spp > 1 || r == 0).then(|| Context::new(&exact_sc, &world, &plan).unwrap());
+            let exact_ctx =
+                (spp > 1 || r == 0).then(|| Context::new(&exact_sc, &world, &exact_plan).unwrap());
             for (i, &(px, py)) in pixels.iter().enumerate() {
                 if let Some(e) = &exact_ctx {
                     exact[i] = pixel(e, px, py);

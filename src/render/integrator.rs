@@ -58,6 +58,12 @@ pub struct Context<'a> {
 
 impl<'a> Context<'a> {
     pub fn new(scene: &'a Scene, world: &'a World, plan: &'a Plan) -> Result<Context<'a>, Error> {
+        if plan.mode != scene.settings.spectral {
+            return Err(Error::Internal(format!(
+                "a plan for spectral mode {} used to render a scene in mode {}",
+                plan.mode, scene.settings.spectral
+            )));
+        }
         let estimator = Estimator::new(scene, plan)?;
         let surfaces = Surface::for_scene(scene, world);
         let needs_exact_vertices =
