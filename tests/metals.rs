@@ -124,8 +124,7 @@ fn a_non_metal_material_parses_no_metal_table() {
     let lib = Library::new();
     for info in models() {
         // every registered model whose defaults use no metal: build it through the library
-        let uses = info.params.iter().any(|p| p.kind == prism::brdf::ParamKind::Metal)
-            && metal_params::uses_metal(info, &[]);
+        let uses = metal_params::uses_metal(info, &[]);
         if uses {
             continue;
         }

@@ -61,9 +61,7 @@ use glam::Vec3;
 use super::blinn_phong::half_angles;
 use super::conductor::{ConductorFresnel, normal_incidence};
 use super::schlick::schlick_weight;
-use super::{
-    Brdf, ModelInfo, ParamDefault, ParamKind, ParamSpec, Params, ScalarSpectral, Term, TermWeight, both_above,
-};
+use super::{Brdf, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, TermWeight, both_above};
 use crate::error::InputError;
 use crate::spectrum::{ComplexIor, LAMBDA_MIN, N_1NM, OutOfRange, Spectrum, Tabulated};
 
@@ -95,14 +93,13 @@ pub const INFO: ModelInfo = ModelInfo {
             "schlick",
             "F: Schlick with R_s (the paper), or the exact conductor Fresnel (metal, or eta + k)",
         ),
-        ParamSpec {
-            name: "metal",
-            kind: ParamKind::Metal,
-            default: ParamDefault::Metal("Cu"),
-            unit: "",
-            range: (0.0, 0.0),
-            doc: "conductor n(λ) + ik(λ) by metal id (Cu, Ni, Au, ...) or file (fresnel = conductor)",
-        },
+        ParamSpec::metal(
+            "metal",
+            "Cu",
+            // the exact conductor Fresnel only, and not when n, k are given as spectra
+            MetalUse { when: Some(("fresnel", "conductor")), unless_given: Some("k") },
+            "conductor n(λ) + ik(λ) by metal id (Cu, Ni, Au, ...) or file (fresnel = conductor)",
+        ),
         ParamSpec::spectrum("eta", 1.0, (0.01, 100.0), "n(λ) of the conductor, with k (instead of metal)")
             .optional(),
         ParamSpec::spectrum(

@@ -41,9 +41,7 @@ use glam::Vec3;
 use super::conductor::ConductorFresnel;
 use super::fresnel::{self, DielectricFresnel, DielectricFresnelFromF0};
 use super::microfacet::{Distribution, G1Form, Masking, Ndf, NdfKind, half_vector_f64};
-use super::{
-    Brdf, ModelInfo, ParamDefault, ParamKind, ParamSpec, Params, ScalarSpectral, Term, TermWeight, both_above,
-};
+use super::{Brdf, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, TermWeight, both_above};
 use crate::error::InputError;
 use crate::spectrum::{ComplexIor, Spectrum};
 
@@ -160,14 +158,13 @@ pub const INFO: ModelInfo = ModelInfo {
         ),
         ParamSpec::spectrum("k", 0.0, (0.0, 1000.0), "k(λ), extinction coefficient: conductor η = eta + ik")
             .optional(),
-        ParamSpec {
-            name: "metal",
-            kind: ParamKind::Metal,
-            default: ParamDefault::Metal("Cu"),
-            unit: "",
-            range: (0.0, 0.0),
-            doc: "conductor n(λ) + ik(λ) by metal id (Cu, Cu:mitsuba, Ni, Au, ...) or file",
-        },
+        ParamSpec::metal(
+            "metal",
+            "Cu",
+            // the exact conductor Fresnel only, and not when n, k are given as spectra
+            MetalUse { when: Some(("fresnel", "conductor")), unless_given: Some("k") },
+            "conductor n(λ) + ik(λ) by metal id (Cu, Cu:mitsuba, Ni, Au, ...) or file",
+        ),
         ParamSpec::spectrum(
             "f0",
             0.04,

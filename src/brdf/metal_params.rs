@@ -3,9 +3,9 @@
 //! Scenes and the CLI give a metal as text (`metal = "Cu"`, a CSV file, a Mitsuba `.spd`
 //! pair); [`instantiate`] turns it into `ParamValue::Metal(Arc<ComplexIor>)` and fills in a
 //! metal parameter's default (`ParamDefault::Metal(id)`) **only when the model will use it**:
-//! a model with a `fresnel` choice (conventions §3) uses its metal for `fresnel = conductor`
-//! only, so a plastic Cook-Torrance parses no metal table; and a model given its conductor's
-//! extinction `k` explicitly (with `eta`) needs no default metal. Every table parsed is recorded
+//! each metal parameter declares when its model uses it ([`super::MetalUse`]: e.g. Cook-Torrance
+//! only for `fresnel = conductor`, so a plastic Cook-Torrance parses no metal table, and not when
+//! the conductor's `k` is given with `eta`). Every table parsed is recorded
 //! in the library (`tables_loaded`).
 
 use std::path::Path;
@@ -15,22 +15,10 @@ use super::{Brdf, ModelInfo, ParamDefault, ParamKind, ParamValue};
 use crate::error::{Error, InputError};
 use crate::spectrum::metals::Library;
 
-/// Whether the model, with these given parameters, uses its metal parameters.
+/// Whether the model, with these given parameters, uses any of its metal parameters (each
+/// declares when: [`super::MetalUse`]).
 pub fn uses_metal(info: &ModelInfo, given: &[(String, ParamValue)]) -> bool {
-    if given.iter().any(|(n, _)| n == "k") {
-        return false; // n, k spectra given explicitly
-    }
-    let Some(spec) =
-        info.params.iter().find(|p| p.name == "fresnel" && matches!(p.kind, ParamKind::Choice(_)))
-    else {
-        return true;
-    };
-    let chosen = given.iter().find(|(n, _)| n == "fresnel").map(|(_, v)| v);
-    match (chosen, spec.default) {
-        (Some(ParamValue::Text(t)), _) => t == "conductor",
-        (None, ParamDefault::Choice(d)) => d == "conductor",
-        _ => true,
-    }
+    info.params.iter().any(|p| matches!(p.kind, ParamKind::Metal(u) if u.applies(info.params, given)))
 }
 
 /// Resolve metal-valued parameters given as text, then add the metal defaults the model uses.
@@ -43,7 +31,7 @@ pub fn resolve_params(
 ) -> Result<Vec<(String, ParamValue)>, Error> {
     let mut out = Vec::with_capacity(given.len() + 1);
     for (name, value) in given {
-        let is_metal = info.params.iter().any(|p| p.name == name && p.kind == ParamKind::Metal);
+        let is_metal = info.params.iter().any(|p| p.name == name && matches!(p.kind, ParamKind::Metal(_)));
         let value = match value {
             ParamValue::Text(t) if is_metal => {
                 ParamValue::Metal(lib.resolve(&t, base).map_err(|e| match e {
@@ -58,13 +46,12 @@ pub fn resolve_params(
         };
         out.push((name, value));
     }
-    if uses_metal(info, &out) {
-        for spec in info.params {
-            if let (ParamKind::Metal, ParamDefault::Metal(id)) = (spec.kind, spec.default)
-                && !out.iter().any(|(n, _)| n == spec.name)
-            {
-                out.push((spec.name.to_string(), ParamValue::Metal(lib.metal(id)?)));
-            }
+    for spec in info.params {
+        if let (ParamKind::Metal(used), ParamDefault::Metal(id)) = (spec.kind, spec.default)
+            && used.applies(info.params, &out)
+            && !out.iter().any(|(n, _)| n == spec.name)
+        {
+            out.push((spec.name.to_string(), ParamValue::Metal(lib.metal(id)?)));
         }
     }
     Ok(out)
@@ -84,20 +71,18 @@ pub fn instantiate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::brdf::{ParamSpec, Params};
+    use crate::brdf::{MetalUse, ParamSpec, Params};
 
     fn build(_: &Params) -> Result<Arc<dyn Brdf>, InputError> {
         crate::brdf::lambert::INFO.with_defaults()
     }
 
-    const METAL: ParamSpec = ParamSpec {
-        name: "metal",
-        kind: ParamKind::Metal,
-        default: ParamDefault::Metal("Cu"),
-        unit: "",
-        range: (0.0, 0.0),
-        doc: "metal",
-    };
+    const METAL: ParamSpec = ParamSpec::metal(
+        "metal",
+        "Cu",
+        MetalUse { when: Some(("fresnel", "conductor")), unless_given: None },
+        "metal",
+    );
     const TEST: ModelInfo = ModelInfo {
         id: "test",
         name: "test",

@@ -59,7 +59,9 @@ use glam::Vec3;
 
 use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
 
-pub use registry::{ModelInfo, ParamDefault, ParamKind, ParamSpec, ParamValue, Params, lookup, models};
+pub use registry::{
+    MetalUse, ModelInfo, ParamDefault, ParamKind, ParamSpec, ParamValue, Params, lookup, models,
+};
 
 /// A spectral function of one scalar `x` (for example conductor Fresnel `F(cosθ_d, λ)`).
 pub trait ScalarSpectral: Send + Sync + Debug {

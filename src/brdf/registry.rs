@@ -20,8 +20,41 @@ pub enum ParamKind {
     Choice(&'static [&'static str]),
     /// true / false.
     Bool,
-    /// A conductor's complex index n + ik by metal id (conventions §7), or given as spectra.
-    Metal,
+    /// A conductor's complex index n + ik by metal id (conventions §7), or given as spectra;
+    /// when the model uses it (and so when its default metal's table is parsed) is the model's
+    /// own declaration.
+    Metal(MetalUse),
+}
+
+/// When a model uses its metal parameter: its default metal is resolved (and its table parsed)
+/// only then.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetalUse {
+    /// Only while the choice parameter `.0` is `.1`, given or by default (e.g. `fresnel` =
+    /// `conductor`).
+    pub when: Option<(&'static str, &'static str)>,
+    /// Not when this parameter is given (the complex index as spectra, e.g. `k`).
+    pub unless_given: Option<&'static str>,
+}
+
+impl MetalUse {
+    /// Whenever the model is built.
+    pub const ALWAYS: MetalUse = MetalUse { when: None, unless_given: None };
+
+    /// Whether a model of `params` given `given` uses the metal.
+    pub fn applies(&self, params: &[ParamSpec], given: &[(String, ParamValue)]) -> bool {
+        if let Some(u) = self.unless_given
+            && given.iter().any(|(n, _)| n == u)
+        {
+            return false;
+        }
+        let Some((choice, value)) = self.when else { return true };
+        match given.iter().find(|(n, _)| n == choice).map(|(_, v)| v) {
+            Some(ParamValue::Text(t)) => t == value,
+            Some(_) => true,
+            None => params.iter().any(|p| p.name == choice && p.default == ParamDefault::Choice(value)),
+        }
+    }
 }
 
 /// A parameter's default.
@@ -84,6 +117,18 @@ impl ParamSpec {
             name,
             kind: ParamKind::Choice(options),
             default: ParamDefault::Choice(default),
+            unit: "",
+            range: (0.0, 0.0),
+            doc,
+        }
+    }
+
+    /// A metal parameter with default metal `id`, used as `used` says.
+    pub const fn metal(name: &'static str, id: &'static str, used: MetalUse, doc: &'static str) -> Self {
+        ParamSpec {
+            name,
+            kind: ParamKind::Metal(used),
+            default: ParamDefault::Metal(id),
             unit: "",
             range: (0.0, 0.0),
             doc,
@@ -263,7 +308,7 @@ fn check(info: &ModelInfo, spec: &ParamSpec, v: ParamValue) -> Result<ParamValue
             }
         }
         (ParamKind::Bool, ParamValue::Bool(b)) => Ok(ParamValue::Bool(b)),
-        (ParamKind::Metal, ParamValue::Metal(m)) => Ok(ParamValue::Metal(m)),
+        (ParamKind::Metal(_), ParamValue::Metal(m)) => Ok(ParamValue::Metal(m)),
         (kind, v) => {
             Err(InputError::msg(format!("{} must be {}, not {}", where_(), kind_text(kind), v.kind_name())))
         }
@@ -276,7 +321,7 @@ fn kind_text(k: ParamKind) -> &'static str {
         ParamKind::Spectrum => "a spectrum or a number",
         ParamKind::Choice(_) => "a name",
         ParamKind::Bool => "true or false",
-        ParamKind::Metal => "a metal id",
+        ParamKind::Metal(_) => "a metal id",
     }
 }
 

@@ -180,7 +180,7 @@ fn parse_value(spec: &ParamSpec, v: &str, ctx: &mut SpectrumContext) -> Result<P
             "false" | "no" | "0" => ParamValue::Bool(false),
             _ => return Err(bad("true or false")),
         },
-        ParamKind::Metal => ParamValue::Text(v.to_string()),
+        ParamKind::Metal(_) => ParamValue::Text(v.to_string()),
     })
 }
 
@@ -207,10 +207,10 @@ fn build(m: &ModelArgs) -> Result<(&'static ModelInfo, Arc<dyn Brdf>), Error> {
     }
     let lib = Library::new();
     if let Some(id) = &m.metal {
-        let Some(spec) = info.params.iter().find(|p| p.kind == ParamKind::Metal) else {
+        let Some(spec) = info.params.iter().find(|p| matches!(p.kind, ParamKind::Metal(_))) else {
             let with: Vec<&str> = models()
                 .iter()
-                .filter(|i| i.params.iter().any(|p| p.kind == ParamKind::Metal))
+                .filter(|i| i.params.iter().any(|p| matches!(p.kind, ParamKind::Metal(_))))
                 .map(|i| i.id)
                 .collect();
             return Err(at(
@@ -270,7 +270,7 @@ fn kind_name(k: ParamKind) -> String {
         ParamKind::Spectrum => "spectrum".into(),
         ParamKind::Choice(o) => format!("one of {}", o.join("|")),
         ParamKind::Bool => "bool".into(),
-        ParamKind::Metal => "metal".into(),
+        ParamKind::Metal(_) => "metal".into(),
     }
 }
 

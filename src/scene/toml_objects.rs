@@ -51,7 +51,7 @@ pub(super) fn material(
                     .with_hint(did_you_mean(key, &names)));
                 };
                 let value = param_value(at, spec.kind, key, v, ctx)?;
-                if spec.kind != ParamKind::Metal {
+                if !matches!(spec.kind, ParamKind::Metal(_)) {
                     // validate alone first so the error points at this value
                     Params::resolve(info, vec![(key.clone(), value.clone())]).map_err(at.locate(v.span()))?;
                 } else {
@@ -98,14 +98,14 @@ fn param_value(
         (ParamKind::Spectrum, _) => ParamValue::Spectrum(spectrum(at, v, ctx)?.0),
         (ParamKind::Choice(_), Value::String(s)) => ParamValue::Text(s.clone()),
         (ParamKind::Bool, Value::Boolean(b)) => ParamValue::Bool(*b),
-        (ParamKind::Metal, Value::String(id)) => ParamValue::Text(id.clone()),
+        (ParamKind::Metal(_), Value::String(id)) => ParamValue::Text(id.clone()),
         (kind, other) => {
             let want = match kind {
                 ParamKind::Float => "a number",
                 ParamKind::Spectrum => "a spectrum",
                 ParamKind::Choice(_) => "a string",
                 ParamKind::Bool => "true or false",
-                ParamKind::Metal => "a metal id string",
+                ParamKind::Metal(_) => "a metal id string",
             };
             return at.err(v.span(), format!("`{key}` must be {want}, not a {}", other.type_str()));
         }

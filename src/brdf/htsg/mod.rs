@@ -44,9 +44,7 @@ use glam::{DVec3, Vec3};
 
 use super::conductor::ConductorFresnel;
 use super::fresnel::DielectricFresnel;
-use super::{
-    Brdf, ModelInfo, ParamDefault, ParamKind, ParamSpec, Params, ScalarSpectral, Term, TermWeight, both_above,
-};
+use super::{Brdf, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, TermWeight, both_above};
 use crate::error::InputError;
 use crate::spectrum::{ComplexIor, Spectrum};
 
@@ -67,14 +65,13 @@ pub const INFO: ModelInfo = ModelInfo {
             "conductor",
             "F: exact conductor Fresnel (metal, or eta + k) or exact dielectric Fresnel (eta)",
         ),
-        ParamSpec {
-            name: "metal",
-            kind: ParamKind::Metal,
-            default: ParamDefault::Metal("Al"),
-            unit: "",
-            range: (0.0, 0.0),
-            doc: "conductor n(λ) + ik(λ) by metal id (Al, Cu, Ni, Au, ...) or file",
-        },
+        ParamSpec::metal(
+            "metal",
+            "Al",
+            // the exact conductor Fresnel only, and not when n, k are given as spectra
+            MetalUse { when: Some(("fresnel", "conductor")), unless_given: Some("k") },
+            "conductor n(λ) + ik(λ) by metal id (Al, Cu, Ni, Au, ...) or file",
+        ),
         ParamSpec::spectrum("eta", 1.5, (0.01, 100.0), "n(λ): the dielectric's η, or a conductor's n with k"),
         ParamSpec::spectrum("k", 0.0, (0.0, 1000.0), "k(λ), extinction coefficient: conductor η = eta + ik")
             .optional(),
