@@ -67,7 +67,10 @@ fn list_names_every_model_with_its_claims() {
         assert_eq!(e["citation"], m.citation);
         assert!(e["reciprocal"].is_boolean() && e["claims_energy_conservation"].is_boolean());
         assert_eq!(e["params"].as_array().unwrap().len(), m.params.len());
+        // every model has a finite term or a mirror delta lobe (listed last, and named)
         assert!(!e["terms"].as_array().unwrap().is_empty());
+        let b = prism::brdf::metal_params::instantiate(m, vec![], &Library::new(), None).unwrap();
+        assert_eq!(e["specular_delta"].is_string(), b.specular_delta().is_some(), "{}", m.id);
     }
     let p = json(&["brdf", "list", "--model", "phong", "--json"]);
     let p = &p.as_array().unwrap()[0];

@@ -48,6 +48,7 @@ pub mod poulin_fournier;
 pub mod registry;
 pub mod roughplastic;
 pub mod schlick;
+pub mod smooth_conductor;
 pub mod strauss;
 pub mod torrance_sparrow;
 pub mod ward;

@@ -368,6 +368,7 @@ pub fn models() -> &'static [ModelInfo] {
         super::schlick::INFO,
         super::plastic::INFO,
         super::roughplastic::INFO,
+        super::smooth_conductor::INFO,
         super::ashikhmin_shirley::INFO,
         super::lafortune::INFO,
         super::strauss::INFO,

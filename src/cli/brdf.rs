@@ -284,11 +284,15 @@ fn list(a: ListArgs) -> Result<(), Error> {
     let mut text = String::new();
     for info in chosen {
         let b = metal_params::instantiate(info, Vec::new(), &lib, None)?;
-        let terms: Vec<String> = b
+        let mut terms: Vec<String> = b
             .terms()
             .iter()
             .map(|t| format!("{}{}", t.name, if t.is_lambda_inside() { " (λ inside)" } else { "" }))
             .collect();
+        let delta = b.specular_delta().map(|d| d.describe());
+        if let Some(d) = &delta {
+            terms.push(format!("specular delta lobe [{d}]"));
+        }
         let range = |p: &ParamSpec| match p.kind {
             ParamKind::Float | ParamKind::Spectrum => Some(p.range),
             _ => None,
@@ -302,6 +306,7 @@ fn list(a: ListArgs) -> Result<(), Error> {
             "reciprocal": b.is_reciprocal(),
             "claims_energy_conservation": b.claims_energy_conservation(),
             "terms": terms,
+            "specular_delta": delta,
             "params": info.params.iter().map(|p| json!({
                 "name": p.name,
                 "kind": kind_name(p.kind),

@@ -4,7 +4,7 @@
 //! |---|---|---|
 //! | `diffuse` (`reflectance`, default 0.5) | `lambert` (albedo) | |
 //! | `roughconductor` | `cook-torrance`, `preset = mitsuba`, `fresnel = conductor` | `distribution` beckmann (default) / ggx; `alpha` (0.1) or `alpha_u` + `alpha_v` along Mitsuba's tangent frame; `material` (default `none`) mapped to prism's metal ids, or `eta` / `k` spectra (defaults 0 and 1); a uniform `specular_reflectance` is the lobe's `s` |
-//! | `conductor` (smooth) | none: black | a delta lobe: a point or directional light never reaches the viewer through it (a note says so) |
+//! | `conductor` (smooth) | `smooth-conductor` (`metal`): its delta lobe, the exact conductor Fresnel | a point or directional light never reaches the viewer through a delta lobe: black (a note says so; the plan names the lobe) |
 //! | `plastic` | `plastic` | the delta coating is invisible to point lights; the diffuse base shows |
 //! | `roughplastic` | `roughplastic` | `distribution`, `alpha` (isotropic, as Mitsuba) |
 //! | `twosided` | the nested BSDF with `twosided = true` | one nested BSDF (or two identical references) |
@@ -133,7 +133,7 @@ pub fn material(
             ("cook-torrance", g)
         }
         "conductor" => {
-            let _ = conductor_ior(&mut o, tables)?;
+            let ior = conductor_ior(&mut o, tables)?;
             let _ = specular_factor(&mut o)?;
             o.finish()?;
             notes.push(format!(
@@ -141,7 +141,7 @@ pub fn material(
                  viewer through it, so it renders black, as in Mitsuba. Use roughconductor for a highlight",
                 Obj::new(doc, idx).what()
             ));
-            return lambert(name, 0.0);
+            return build(name, "smooth-conductor", vec![("metal".into(), ParamValue::Metal(ior))]);
         }
         "plastic" | "roughplastic" => {
             let model = if o.plugin() == "plastic" { "plastic" } else { "roughplastic" };
