@@ -327,7 +327,10 @@ fn bsdf_mapping() {
     assert_eq!(l.scene.materials[0].brdf.eval_one(Vec3::Z, Vec3::Z, 600.0), 0.0);
     assert_eq!(l.scene.materials[0].model.id, "smooth-conductor");
     assert!(
-        l.scene.materials[0].brdf.specular_delta().is_some_and(|d| d.describe() == "conductor-fresnel(Cu)")
+        l.scene.materials[0]
+            .brdf
+            .specular_delta()
+            .is_some_and(|d| d.describe().starts_with("conductor-fresnel(Cu:mitsuba"))
     );
     assert!(l.notes[0].contains("smooth conductor") && l.notes[0].contains("black"), "{:?}", l.notes);
     // twosided wraps one BSDF; named media give the index of refraction
