@@ -163,6 +163,37 @@ pub enum ParamValue {
 }
 
 impl ParamValue {
+    /// Parse the text form of a value of parameter `spec` (`prism brdf --set`, a string in a
+    /// scene file): a number, a spectrum (through `spectrum`, the caller's reader, which knows
+    /// files and named data), a choice, true/false (also yes/no, 1/0) or a metal id (resolved
+    /// later through the metal library). The one text parser of model parameters.
+    pub fn parse(
+        spec: &ParamSpec,
+        text: &str,
+        spectrum: &mut dyn FnMut(&str) -> Result<Spectrum, InputError>,
+    ) -> Result<ParamValue, InputError> {
+        let bad = |what: &str| {
+            InputError::msg(format!("`{}` must be {what}, not `{text}`", spec.name)).with_hint(spec.doc)
+        };
+        let t = text.trim();
+        Ok(match spec.kind {
+            ParamKind::Float => ParamValue::Float(
+                t.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad("a finite number"))?,
+            ),
+            ParamKind::Spectrum => ParamValue::Spectrum(
+                spectrum(t)
+                    .map_err(|e| InputError { message: format!("`{}`: {}", spec.name, e.message), ..e })?,
+            ),
+            ParamKind::Choice(_) => ParamValue::Text(t.to_string()),
+            ParamKind::Bool => match t.to_ascii_lowercase().as_str() {
+                "true" | "yes" | "1" => ParamValue::Bool(true),
+                "false" | "no" | "0" => ParamValue::Bool(false),
+                _ => return Err(bad("true or false")),
+            },
+            ParamKind::Metal(_) => ParamValue::Text(t.to_string()),
+        })
+    }
+
     fn kind_name(&self) -> &'static str {
         match self {
             ParamValue::Float(_) => "a number",
@@ -402,6 +433,34 @@ mod tests {
         let m = lookup("lambert").unwrap();
         let e = m.instantiate(vec![("albdo".into(), ParamValue::Float(0.5))]).unwrap_err();
         assert!(e.to_string().contains("did you mean `albedo`"), "{e}");
+    }
+
+    #[test]
+    fn one_text_parser_for_every_kind() {
+        let m = lookup("cook-torrance").unwrap();
+        let spec = |n: &str| m.params.iter().find(|p| p.name == n).unwrap();
+        let mut spectra = |t: &str| -> Result<Spectrum, InputError> {
+            t.parse::<f64>().map(Spectrum::Constant).map_err(|_| InputError::msg("not a spectrum"))
+        };
+        assert!(
+            matches!(ParamValue::parse(spec("alpha"), " 0.25 ", &mut spectra), Ok(ParamValue::Float(a)) if a == 0.25)
+        );
+        let e = ParamValue::parse(spec("alpha"), "inf", &mut spectra).unwrap_err();
+        assert!(e.to_string().contains("`alpha` must be a finite number, not `inf`"), "{e}");
+        assert!(matches!(ParamValue::parse(spec("rd"), "0.5", &mut spectra), Ok(ParamValue::Spectrum(_))));
+        let e = ParamValue::parse(spec("rd"), "x", &mut spectra).unwrap_err();
+        assert!(e.to_string().contains("`rd`: not a spectrum"), "{e}");
+        assert!(
+            matches!(ParamValue::parse(spec("fresnel"), "schlick", &mut spectra), Ok(ParamValue::Text(t)) if t == "schlick")
+        );
+        assert!(
+            matches!(ParamValue::parse(spec("metal"), "Au", &mut spectra), Ok(ParamValue::Text(t)) if t == "Au")
+        );
+        let b = lookup("plastic").unwrap().params.iter().find(|p| p.kind == ParamKind::Bool).unwrap();
+        assert!(matches!(ParamValue::parse(b, "yes", &mut spectra), Ok(ParamValue::Bool(true))));
+        assert!(
+            ParamValue::parse(b, "maybe", &mut spectra).unwrap_err().to_string().contains("true or false")
+        );
     }
 
     #[test]

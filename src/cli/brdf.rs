@@ -162,28 +162,6 @@ fn at(flag: &str, e: InputError) -> Error {
     Error::Input(e.in_file(flag))
 }
 
-/// One `--set` value, parsed by the kind of the parameter it names.
-fn parse_value(spec: &ParamSpec, v: &str, ctx: &mut SpectrumContext) -> Result<ParamValue, InputError> {
-    let bad = |what: &str| {
-        InputError::msg(format!("`{}` must be {what}, not `{v}`", spec.name)).with_hint(spec.doc)
-    };
-    Ok(match spec.kind {
-        ParamKind::Float => ParamValue::Float(finite(v).map_err(|_| bad("a finite number"))?),
-        ParamKind::Spectrum => ParamValue::Spectrum(
-            ctx.parse_str(v)
-                .map_err(|e| InputError { message: format!("`{}`: {}", spec.name, e.message), ..e })?
-                .0,
-        ),
-        ParamKind::Choice(_) => ParamValue::Text(v.to_string()),
-        ParamKind::Bool => match v.to_ascii_lowercase().as_str() {
-            "true" | "yes" | "1" => ParamValue::Bool(true),
-            "false" | "no" | "0" => ParamValue::Bool(false),
-            _ => return Err(bad("true or false")),
-        },
-        ParamKind::Metal(_) => ParamValue::Text(v.to_string()),
-    })
-}
-
 /// Validate `--model`, `--set` and `--metal` and build the model.
 fn build(m: &ModelArgs) -> Result<(&'static ModelInfo, Arc<dyn Brdf>), Error> {
     let info = lookup(&m.model).map_err(|e| at("--model", e))?;
@@ -199,7 +177,8 @@ fn build(m: &ModelArgs) -> Result<(&'static ModelInfo, Arc<dyn Brdf>), Error> {
         };
         let (k, v) = (k.trim(), v.trim());
         let value = match info.params.iter().find(|p| p.name == k) {
-            Some(spec) => parse_value(spec, v, &mut ctx).map_err(|e| at("--set", e))?,
+            Some(spec) => ParamValue::parse(spec, v, &mut |t| ctx.parse_str(t).map(|(s, _)| s))
+                .map_err(|e| at("--set", e))?,
             // unknown names are reported by the registry, with a "did you mean"
             None => ParamValue::Text(v.to_string()),
         };

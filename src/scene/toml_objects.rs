@@ -8,7 +8,7 @@ use toml::Spanned;
 use super::spectrum_spec::SpectrumContext;
 use super::toml_format::{ObjectToml, TransformToml, Value, loc};
 use super::{Material, Object, ShadingMode, ShapeDesc};
-use crate::brdf::{self, ParamKind, ParamValue, Params};
+use crate::brdf::{self, ParamKind, ParamSpec, ParamValue, Params};
 use crate::error::{InputError, did_you_mean};
 
 use super::toml_items::{At, spectrum};
@@ -50,7 +50,7 @@ pub(super) fn material(
                     )
                     .with_hint(did_you_mean(key, &names)));
                 };
-                let value = param_value(at, spec.kind, key, v, ctx)?;
+                let value = param_value(at, spec, v, ctx)?;
                 if !matches!(spec.kind, ParamKind::Metal(_)) {
                     // validate alone first so the error points at this value
                     Params::resolve(info, vec![(key.clone(), value.clone())]).map_err(at.locate(v.span()))?;
@@ -82,12 +82,12 @@ pub(super) fn material(
 
 fn param_value(
     at: &At,
-    kind: ParamKind,
-    key: &str,
+    spec: &ParamSpec,
     v: &Spanned<Value>,
     ctx: &mut SpectrumContext,
 ) -> Result<ParamValue, InputError> {
-    Ok(match (kind, v.get_ref()) {
+    let key = spec.name;
+    Ok(match (spec.kind, v.get_ref()) {
         (ParamKind::Float, Value::Integer(i)) => ParamValue::Float(*i as f64),
         (ParamKind::Float, Value::Float(f)) => {
             if !f.is_finite() {
@@ -96,9 +96,13 @@ fn param_value(
             ParamValue::Float(*f)
         }
         (ParamKind::Spectrum, _) => ParamValue::Spectrum(spectrum(at, v, ctx)?.0),
-        (ParamKind::Choice(_), Value::String(s)) => ParamValue::Text(s.clone()),
         (ParamKind::Bool, Value::Boolean(b)) => ParamValue::Bool(*b),
-        (ParamKind::Metal(_), Value::String(id)) => ParamValue::Text(id.clone()),
+        // a string is the parameter's text form, read by the one text parser of the registry
+        (
+            ParamKind::Float | ParamKind::Choice(_) | ParamKind::Bool | ParamKind::Metal(_),
+            Value::String(s),
+        ) => ParamValue::parse(spec, s, &mut |t| ctx.parse_str(t).map(|(s, _)| s))
+            .map_err(at.locate(v.span()))?,
         (kind, other) => {
             let want = match kind {
                 ParamKind::Float => "a number",
