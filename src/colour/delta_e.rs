@@ -2,7 +2,6 @@
 //! "The CIEDE2000 Color-Difference Formula: Implementation Notes, Supplementary Test Data, and
 //! Mathematical Observations", Color Res. Appl. 30(1), 2005 (eqs. 1–22), with k_L = k_C = k_H = 1.
 
-use glam::DVec3;
 use std::f64::consts::PI;
 
 fn deg(r: f64) -> f64 {
@@ -14,7 +13,7 @@ fn rad(d: f64) -> f64 {
 }
 
 /// ΔE00 between two L*a*b* colours.
-pub fn delta_e_2000(lab1: DVec3, lab2: DVec3) -> f64 {
+pub fn delta_e_2000(lab1: super::Lab, lab2: super::Lab) -> f64 {
     let (l1, a1, b1) = (lab1.x, lab1.y, lab1.z);
     let (l2, a2, b2) = (lab2.x, lab2.y, lab2.z);
     // (2)-(7)
@@ -83,6 +82,8 @@ pub fn delta_e_2000(lab1: DVec3, lab2: DVec3) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use glam::DVec3;
+
     use super::*;
 
     #[test]

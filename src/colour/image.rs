@@ -75,7 +75,7 @@ impl fmt::Display for DeltaEStats {
 }
 
 /// ΔE00 of one pixel pair (linear sRGB, conventions §5).
-pub fn pixel_delta_e(reference: DVec3, test: DVec3) -> f64 {
+pub fn pixel_delta_e(reference: super::LinearRgb, test: super::LinearRgb) -> f64 {
     delta_e_2000(xyz_to_lab_d65(linear_srgb_to_xyz(reference)), xyz_to_lab_d65(linear_srgb_to_xyz(test)))
 }
 

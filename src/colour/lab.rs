@@ -5,6 +5,7 @@ use glam::DVec3;
 
 use super::srgb::D65_XY;
 use super::xyz::xy_to_xyz;
+use super::{Lab, Xyz};
 
 const EPSILON: f64 = 216.0 / 24389.0;
 const KAPPA: f64 = 24389.0 / 27.0;
@@ -15,7 +16,7 @@ fn f(t: f64) -> f64 {
 }
 
 /// XYZ → L*a*b* against the white `white` (same scale as `xyz`, e.g. Y_w = 1).
-pub fn xyz_to_lab(xyz: DVec3, white: DVec3) -> DVec3 {
+pub fn xyz_to_lab(xyz: Xyz, white: Xyz) -> Lab {
     let fx = f(xyz.x / white.x);
     let fy = f(xyz.y / white.y);
     let fz = f(xyz.z / white.z);
@@ -23,17 +24,17 @@ pub fn xyz_to_lab(xyz: DVec3, white: DVec3) -> DVec3 {
 }
 
 /// The D65 white of conventions §5: xy (0.3127, 0.3290), Y_w = 1.
-pub fn d65_white() -> DVec3 {
+pub fn d65_white() -> Xyz {
     xy_to_xyz(D65_XY, 1.0)
 }
 
 /// XYZ (Y_w = 1) → L*a*b* with the D65 white of conventions §5.
-pub fn xyz_to_lab_d65(xyz: DVec3) -> DVec3 {
+pub fn xyz_to_lab_d65(xyz: Xyz) -> Lab {
     xyz_to_lab(xyz, d65_white())
 }
 
 /// L*a*b* → XYZ (inverse of [`xyz_to_lab`]).
-pub fn lab_to_xyz(lab: DVec3, white: DVec3) -> DVec3 {
+pub fn lab_to_xyz(lab: Lab, white: Xyz) -> Xyz {
     let fy = (lab.x + 16.0) / 116.0;
     let fx = fy + lab.y / 500.0;
     let fz = fy - lab.z / 200.0;

@@ -9,7 +9,13 @@ pub mod rgb_spaces;
 pub mod srgb;
 pub mod xyz;
 
-pub use crate::spectrum::observer::{Cmf, Observer};
+pub use crate::spectrum::observer::{Cmf, Observer, Xyz};
+
+/// Linear RGB in a named space (linear sRGB unless a function says otherwise), as opposed to
+/// [`Xyz`] and [`Lab`]. A name, not a new type.
+pub type LinearRgb = glam::DVec3;
+/// CIELAB (L*, a*, b*). A name, not a new type.
+pub type Lab = glam::DVec3;
 pub use delta_e::delta_e_2000;
 pub use image::{DeltaEStats, RgbImageView, image_delta_e, pixel_delta_e};
 pub use lab::{xyz_to_lab, xyz_to_lab_d65};

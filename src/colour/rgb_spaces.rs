@@ -12,10 +12,11 @@
 //!   adaptation is the identity up to rounding; ACEScg's white is the ACES white
 //!   (0.32168, 0.33767), so it matters there.
 
-use glam::{DMat3, DVec3};
+use glam::DMat3;
 
 use super::srgb::{D65_XY, XYZ_TO_SRGB};
 use super::xyz::xy_to_xyz;
+use super::{LinearRgb, Xyz};
 use crate::error::InputError;
 
 /// A chromatic adaptation transform (the cone-response matrix of a von Kries adaptation).
@@ -136,18 +137,20 @@ impl RgbSpace {
     }
 
     /// prism XYZ (Y_white = 1, D65) → linear RGB.
-    pub fn from_xyz(self, xyz: DVec3, cat: Cat) -> DVec3 {
+    pub fn from_xyz(self, xyz: Xyz, cat: Cat) -> LinearRgb {
         self.from_xyz_matrix(cat) * xyz
     }
 
     /// Linear RGB → prism XYZ (the inverse of [`Self::from_xyz`]).
-    pub fn to_xyz(self, rgb: DVec3, cat: Cat) -> DVec3 {
+    pub fn to_xyz(self, rgb: LinearRgb, cat: Cat) -> Xyz {
         self.from_xyz_matrix(cat).inverse() * rgb
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use glam::DVec3;
+
     use super::*;
 
     #[test]

@@ -4,6 +4,8 @@
 
 use glam::{DMat3, DVec3};
 
+use super::{LinearRgb, Xyz};
+
 /// XYZ → linear sRGB, IEC 61966-2-1 (rows as printed; glam stores columns).
 pub const XYZ_TO_SRGB: DMat3 = DMat3::from_cols_array(&[
     3.2406, -0.9689, 0.0557, //
@@ -22,12 +24,12 @@ pub const SRGB_TO_XYZ: DMat3 = DMat3::from_cols_array(&[
 pub const D65_XY: [f64; 2] = [0.3127, 0.3290];
 
 #[inline]
-pub fn xyz_to_linear_srgb(xyz: DVec3) -> DVec3 {
+pub fn xyz_to_linear_srgb(xyz: Xyz) -> LinearRgb {
     XYZ_TO_SRGB * xyz
 }
 
 #[inline]
-pub fn linear_srgb_to_xyz(rgb: DVec3) -> DVec3 {
+pub fn linear_srgb_to_xyz(rgb: LinearRgb) -> Xyz {
     SRGB_TO_XYZ * rgb
 }
 
@@ -45,11 +47,11 @@ pub fn decode(v: f64) -> f64 {
     if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
-pub fn encode_rgb(rgb: DVec3) -> DVec3 {
+pub fn encode_rgb(rgb: LinearRgb) -> DVec3 {
     DVec3::new(encode(rgb.x), encode(rgb.y), encode(rgb.z))
 }
 
-pub fn decode_rgb(rgb: DVec3) -> DVec3 {
+pub fn decode_rgb(rgb: DVec3) -> LinearRgb {
     DVec3::new(decode(rgb.x), decode(rgb.y), decode(rgb.z))
 }
 

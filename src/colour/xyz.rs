@@ -8,30 +8,31 @@
 
 use glam::DVec3;
 
+use super::Xyz;
 use crate::spectrum::Spectrum;
 pub use crate::spectrum::observer::{Observer, cmf_sum, radiance_to_xyz};
 
 /// Emissive colorimetry on the 0–100 scale: `k = 100/Σȳ` (equal energy → Y = 100).
-pub fn emissive_xyz(observer: Observer, s: &Spectrum) -> DVec3 {
+pub fn emissive_xyz(observer: Observer, s: &Spectrum) -> Xyz {
     radiance_to_xyz(observer, |l| s.eval(l)) * 100.0
 }
 
 /// Reflectance colorimetry under an illuminant on the 0–100 scale: `k = 100/Σ(ȳ S)`
 /// (a perfect white → Y = 100).
-pub fn reflectance_xyz(observer: Observer, r: &Spectrum, illuminant: &Spectrum) -> DVec3 {
+pub fn reflectance_xyz(observer: Observer, r: &Spectrum, illuminant: &Spectrum) -> Xyz {
     let num = cmf_sum(observer, |l| r.eval(l) * illuminant.eval(l));
     let den = cmf_sum(observer, |l| illuminant.eval(l)).y;
     num * (100.0 / den)
 }
 
 /// Chromaticity (x, y) of an XYZ triple; (0, 0) for black.
-pub fn xyz_to_xy(xyz: DVec3) -> [f64; 2] {
+pub fn xyz_to_xy(xyz: Xyz) -> [f64; 2] {
     let s = xyz.x + xyz.y + xyz.z;
     if s == 0.0 { [0.0, 0.0] } else { [xyz.x / s, xyz.y / s] }
 }
 
 /// XYZ (Y = 1 scale) of chromaticity (x, y) with luminance `y_lum`.
-pub fn xy_to_xyz(xy: [f64; 2], y_lum: f64) -> DVec3 {
+pub fn xy_to_xyz(xy: [f64; 2], y_lum: f64) -> Xyz {
     DVec3::new(xy[0] * y_lum / xy[1], y_lum, (1.0 - xy[0] - xy[1]) * y_lum / xy[1])
 }
 

@@ -8,6 +8,11 @@ use super::data::{CMF_1931_2, CMF_1964_10, Embedded, parse_embedded};
 use super::{LAMBDA_MIN, N_1NM};
 use crate::error::InputError;
 
+/// CIE XYZ tristimulus values (the scale each function states: Y = 1 for a unit constant
+/// radiance in the render convention, 0–100 in colorimetry). A name, not a new type: the
+/// arithmetic is `glam`'s.
+pub type Xyz = DVec3;
+
 /// A CIE standard observer.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Observer {
@@ -91,7 +96,7 @@ impl Cmf {
 }
 
 /// Σ_λ f(λ)·cmf(λ) over the 1 nm grid 360..=830 (no normalisation).
-pub fn cmf_sum(observer: Observer, mut f: impl FnMut(f64) -> f64) -> DVec3 {
+pub fn cmf_sum(observer: Observer, mut f: impl FnMut(f64) -> f64) -> Xyz {
     let cmf = observer.cmf();
     let mut acc = DVec3::ZERO;
     for (i, c) in cmf.xyz.iter().enumerate() {
@@ -101,7 +106,7 @@ pub fn cmf_sum(observer: Observer, mut f: impl FnMut(f64) -> f64) -> DVec3 {
 }
 
 /// Radiance → XYZ with Y(constant 1) = 1: the render convention.
-pub fn radiance_to_xyz(observer: Observer, f: impl FnMut(f64) -> f64) -> DVec3 {
+pub fn radiance_to_xyz(observer: Observer, f: impl FnMut(f64) -> f64) -> Xyz {
     cmf_sum(observer, f) / observer.cmf().y_sum
 }
 
