@@ -106,7 +106,7 @@ fn shading(sc: &Scene, m: usize, dirs: &[(Vec3, Vec3)]) -> f64 {
             .enumerate()
             .map(|(k, &(wi, wo))| {
                 let wl = est.wavelengths(sc, k as u64, 0, 1);
-                let l = LitLight { light: 0, wi_l: wi, g: 1.0 };
+                let l = LitLight { light: 0, wi_l: wi, g: 1.0, distance: 1.0 };
                 est.light_xyz(sc, LightQuery { material: m, light: &l, wo }, &wl, &mut scratch, &mut counters)
                     .y
             })

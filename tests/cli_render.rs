@@ -145,6 +145,21 @@ fn bad_scenes_exit_2_with_located_messages() {
         (GOOD.replace("albedo = 0.5", "albdo = 0.5"), "did you mean `albedo`?"),
         (GOOD.replace("[24, 16]", "[65536, 65536]"), "needs about"),
         (GOOD.replace("material = \"m\"", "material = \"n\""), "unknown material `n`"),
+        (
+            GOOD.replace("power_w = 100", "power_w = 100\nradius_m = -0.1"),
+            "s.toml:11:12: `radius_m` is -0.1; it must be finite and ≥ 0 (metres)",
+        ),
+        (
+            GOOD.replace("power_w = 100", "power_w = 100\nradius_m = nan"),
+            "s.toml:11:12: `radius_m` is NaN; it must be finite and ≥ 0",
+        ),
+        (
+            GOOD.replace(
+                "type = \"point\"\nposition = [2, 2, 3]\npower_w = 100",
+                "type = \"directional\"\ndirection = [0, 0, -1]\nirradiance_scale = 1\nradius_m = 0.1",
+            ),
+            "s.toml:11:12: `radius_m` is for point lights",
+        ),
     ];
     for (text, want) in cases {
         let (code, err, out) = run_scene(&d, &text, &[]);
@@ -178,4 +193,25 @@ fn bad_flags_exit_2() {
     let o = prism().args(["render"]).arg(d.join("s.toml")).args(["-o", "x.jpg"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains(".exr or .png"));
+}
+
+#[test]
+fn render_notes_the_spike_only_when_some_light_has_no_radius() {
+    let d = tmpdir("spike-note");
+    let htsg = GOOD.replace(
+        "model = \"lambert\"\nalbedo = 0.5",
+        "model = \"htsg\"\nmetal = \"Al\"\nsigma0_um = 0.05\ntau_um = 1.0",
+    );
+    let note = |text: &str| {
+        let scene = d.join("s.toml");
+        std::fs::write(&scene, text).unwrap();
+        let o = prism().arg("render").arg(&scene).arg("-o").arg(d.join("o.png")).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).lines().filter(|l| l.contains("delta lobe")).count()
+    };
+    assert_eq!(note(&htsg), 1, "radius 0: a note");
+    let with = htsg.replace("power_w = 100", "power_w = 100\nradius_m = 0.2");
+    assert_eq!(note(&with), 0, "every light has a radius: no note");
+    let two = format!("{with}\n[[lights]]\ntype = \"point\"\nposition = [-2, 2, 3]\npower_w = 50\n");
+    assert_eq!(note(&two), 1, "one light without a radius: a note");
 }

@@ -494,4 +494,15 @@ fn htsg_plan_names_the_path_of_each_of_its_three_terms() {
     assert_eq!(m["terms"][0]["how"]["kind"], "quadrature");
     // a model without a delta lobe plans none
     assert!(plan.materials.iter().find(|m| m.name == "floor").unwrap().delta.is_none());
+    // a light with a radius renders the spike, for that light only
+    let mut sc2 = sc.clone();
+    sc2.lights.push(sc2.lights[0].clone().with_radius(0.1).unwrap());
+    let p2 = Plan::build(&sc2);
+    let d2 = p2.materials.iter().find(|m| m.name == "ball").unwrap().delta.clone().unwrap();
+    let n = sc2.lights.len() - 1;
+    assert!(d2.rendered && d2.lights == [n], "{d2:?}");
+    assert!(
+        d2.reason.starts_with(&format!("rendered for lights [{n}]")) && d2.reason.contains("delta × delta")
+    );
+    assert!(d2.some_not_rendered(sc2.lights.len()) && !d.some_not_rendered(0));
 }

@@ -87,12 +87,15 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     let (mut sc, notes) = scene::mitsuba::load_any(&a.scene, &a.define)?;
     notes.iter().filter(|_| !a.quiet).for_each(|n| eprintln!("note: {n}"));
     if !a.quiet {
-        for m in sc.materials.iter().filter(|m| m.brdf.specular_delta().is_some()) {
-            eprintln!(
-                "note: material `{}` ({}): its specular delta lobe is not rendered (delta × delta under point and directional lights)",
-                m.name,
-                m.brdf.id()
-            );
+        for m in &sc.materials {
+            let Some(d) = prism::plan::delta_plan(&sc, m.brdf.as_ref()) else { continue };
+            if d.some_not_rendered(sc.lights.len()) {
+                eprintln!(
+                    "note: material `{}` ({}): its specular delta lobe is not rendered for lights without a radius (delta × delta; give a point light `radius_m` to see the spike)",
+                    m.name,
+                    m.brdf.id()
+                );
+            }
         }
     }
     let load_s = t.elapsed().as_secs_f64();

@@ -11,8 +11,10 @@
 //!   from a sweep of its own angular range for a target ΔE00 (default 0.01).
 //!
 //! A model's mirror delta lobe (HTSG's specular spike) is not a term; the plan lists it with
-//! the path it takes: under prism's point and directional lights it is not rendered
-//! (delta × delta), and `prism render` says so.
+//! the path it takes ([`delta_plan`]): point lights with a radius show it as a sphere of
+//! radiance I/(π r²) in the mirror direction (in `auto` an XYZ(x) table of ρ_s(x, λ) per light
+//! shape, like a conductor Fresnel term); under point lights without a radius and directional
+//! lights it is not rendered (delta × delta), and `prism render` says so.
 //!
 //! Lights are deduplicated by spectrum *shape* (two D65 lights share every table). The plan
 //! also decides what is left out: shadow rays that nothing can block (`shadows`), the ambient
@@ -65,10 +67,39 @@ pub struct TermPlan {
 pub struct DeltaPlan {
     /// What its reflectance is (`htsg-specular(…)`).
     pub factor: String,
-    /// Whether the renderer shows it.
+    /// Whether the renderer shows it (for some light).
     pub rendered: bool,
+    /// The lights whose spike is rendered (point lights with a radius).
+    pub lights: Vec<usize>,
     /// Why (not).
     pub reason: String,
+}
+
+impl DeltaPlan {
+    /// Whether some light's spike is not rendered (what `prism render`'s note reports).
+    pub fn some_not_rendered(&self, n_lights: usize) -> bool {
+        self.lights.len() < n_lights
+    }
+}
+
+/// The plan of `brdf`'s mirror delta lobe in `scene` (`None`: the model has none). The spike
+/// is rendered for point lights with a radius (`scene::light`, `radius_m`): a view ray whose
+/// mirror reflection meets the light's sphere sees ρ_s·I/(π r²); every other light is a delta
+/// in direction and the spike has no finite value (delta × delta).
+pub fn delta_plan(scene: &Scene, brdf: &dyn crate::brdf::Brdf) -> Option<DeltaPlan> {
+    let d = brdf.specular_delta()?;
+    let lights: Vec<usize> =
+        scene.lights.iter().enumerate().filter(|(_, l)| l.spike_radius().is_some()).map(|(i, _)| i).collect();
+    const SEEN: &str = "spike seen in the mirror direction of lights with a radius (the rest of the model treats them as points)";
+    const NOT: &str = "spike not rendered (delta × delta): point lights without a radius and directional lights are deltas in direction";
+    let reason = if lights.is_empty() {
+        NOT.to_string()
+    } else if lights.len() == scene.lights.len() {
+        format!("rendered: {SEEN}")
+    } else {
+        format!("rendered for lights {lights:?}: {SEEN}; for the others {NOT}")
+    };
+    Some(DeltaPlan { factor: d.describe(), rendered: !lights.is_empty(), lights, reason })
 }
 
 /// One material.
@@ -77,9 +108,8 @@ pub struct MaterialPlan {
     pub name: String,
     pub model: &'static str,
     pub terms: Vec<TermPlan>,
-    /// The mirror delta lobe, if the model has one. prism's lights are points and directions,
-    /// deltas in direction themselves, so a delta lobe times a delta light has no finite value:
-    /// the spike is not rendered (delta × delta).
+    /// The mirror delta lobe, if the model has one ([`delta_plan`]): rendered for point lights
+    /// with a radius, not rendered (delta × delta) for the others.
     pub delta: Option<DeltaPlan>,
     /// Whether an ambient constant is precomputed (ambient light and k_a ≠ 0).
     pub ambient: bool,
@@ -187,12 +217,7 @@ impl Plan {
                     .collect();
                 let ambient =
                     scene.ambient.is_some() && m.ambient_coefficient().is_some_and(|k| k.max_visible() > 0.0);
-                let delta = m.brdf.specular_delta().map(|d| DeltaPlan {
-                    factor: d.describe(),
-                    rendered: false,
-                    reason: "spike not rendered (delta × delta): point and directional lights are deltas in direction"
-                        .to_string(),
-                });
+                let delta = delta_plan(scene, m.brdf.as_ref());
                 MaterialPlan { name: m.name.clone(), model: m.brdf.id(), terms, ambient, delta }
             })
             .collect();

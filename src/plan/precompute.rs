@@ -1,5 +1,6 @@
 //! The precomputed data an `auto` render reads: per (material term, light shape) an XYZ
-//! constant, an XYZ(x) table or a quadrature rule; per material the ambient XYZ.
+//! constant, an XYZ(x) table or a quadrature rule; per material the ambient XYZ and, for a
+//! mirror delta lobe under lights with a radius, an XYZ(x) table of ρ_s per light shape.
 //! Counted in `precompute.*`, never in `shading.per_wavelength_evaluations`. The per-pixel
 //! kernel that reads it is the exact estimator (`render::estimator`).
 
@@ -55,6 +56,9 @@ pub struct Precomputed {
     pub terms: Vec<Vec<TermData>>,
     /// Ambient XYZ per material (`None`: no ambient contribution).
     pub ambient: Vec<Option<DVec3>>,
+    /// `spikes[material][shape]`: XYZ(x) of ρ_s(x, λ)·S_norm(λ) for a material's mirror delta
+    /// lobe, for the light shapes of lights with a radius (`None` elsewhere).
+    pub spikes: Vec<Vec<Option<Arc<XyzTable>>>>,
     pub stats: Precompute,
 }
 
@@ -145,6 +149,25 @@ impl Precomputed {
                 _ => None,
             });
         }
-        Ok(Precomputed { terms, ambient, stats })
+        let mut spikes = Vec::new();
+        for (mi, m) in scene.materials.iter().enumerate() {
+            let mut per_shape = vec![None; plan.shapes.len()];
+            if let (Some(dp), Some(f)) = (&plan.materials[mi].delta, m.brdf.specular_delta()) {
+                for &li in &dp.lights {
+                    let si = plan.light_shape[li];
+                    if per_shape[si].is_none() {
+                        let (t, evals) =
+                            XyzTable::build(&f, shape_values[si], observer, plan.table_tolerance);
+                        stats.tables += 1;
+                        stats.bytes += t.bytes() as u64;
+                        stats.nodes += t.len() as u64;
+                        stats.per_wavelength_evaluations += evals;
+                        per_shape[si] = Some(Arc::new(t));
+                    }
+                }
+            }
+            spikes.push(per_shape);
+        }
+        Ok(Precomputed { terms, ambient, spikes, stats })
     }
 }

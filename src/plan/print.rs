@@ -32,7 +32,7 @@ pub fn to_json(p: &Plan, with_hash: bool) -> Value {
             "model": m.model,
             "ambient": m.ambient,
             "terms": m.terms.iter().map(|t| json!({"name": t.name, "factor": t.factor, "how": how_json(&t.how)})).collect::<Vec<_>>(),
-            "specular_delta": m.delta.as_ref().map(|d| json!({"factor": d.factor, "rendered": d.rendered, "reason": d.reason})),
+            "specular_delta": m.delta.as_ref().map(|d| json!({"factor": d.factor, "rendered": d.rendered, "lights": d.lights, "reason": d.reason})),
         })).collect::<Vec<_>>(),
         "shadow_rays": {
             "pairs": shadow_pairs,
@@ -93,7 +93,17 @@ pub fn to_text(p: &Plan) -> String {
             let _ = writeln!(s, "    {:<12} [{}] {}", t.name, t.factor, how);
         }
         if let Some(d) = &m.delta {
-            let _ = writeln!(s, "    {:<12} [{}] delta lobe: {}", "specular", d.factor, d.reason);
+            let how = if d.rendered {
+                let eval = match p.mode {
+                    SpectralMode::Auto => "a lookup in an XYZ(x) table of ρ_s per light shape".to_string(),
+                    SpectralMode::Rgb { .. } => "ρ_s at the three lanes".to_string(),
+                    mode => format!("ρ_s per wavelength ({mode})"),
+                };
+                format!("{}; per pixel and light: a mirror-ray test, then {eval}", d.reason)
+            } else {
+                d.reason.clone()
+            };
+            let _ = writeln!(s, "    {:<12} [{}] delta lobe: {how}", "specular", d.factor);
         }
         if m.ambient {
             let what = if matches!(p.mode, SpectralMode::Rgb { .. }) { "linear sRGB" } else { "XYZ" };

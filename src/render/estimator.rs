@@ -20,7 +20,9 @@ use super::rgb::RgbData;
 use super::sampler::{dim, hash, uniform};
 use super::spectral::{LambdaRules, McLambdas, Scratch};
 use super::stats::{Counters, Stats};
-use crate::brdf::Brdf;
+use std::sync::Arc;
+
+use crate::brdf::{Brdf, ScalarSpectral};
 use crate::error::{Error, InputError};
 use crate::plan::precompute::TermData;
 use crate::plan::{Plan, Precompute, Precomputed};
@@ -65,6 +67,8 @@ pub struct PerWavelength {
     ambient_xyz: Vec<Option<DVec3>>,
     /// Per material: k_a·L_a as one spectrum (Monte Carlo ambient).
     ambient_spectrum: Vec<Option<Spectrum>>,
+    /// Per material: ρ_s(x, λ) of its mirror delta lobe, if it has one.
+    deltas: Vec<Option<Arc<dyn ScalarSpectral>>>,
 }
 
 /// One value per spectral mode (see the module doc).
@@ -141,6 +145,42 @@ impl Estimator {
         }
     }
 
+    /// XYZ of `ρ_s(x, λ)·S_norm(λ)` for the mirror delta lobe of `material` at x = cosθ_o and
+    /// the shape of `light`: the spike's radiance once multiplied by `scale/(π r²)` (the
+    /// radiance of a sphere of intensity I = scale·S_norm and radius r). The caller has checked
+    /// that the mirror ray meets the light's sphere; counted in `shading.specular_spikes`.
+    pub fn spike_xyz(
+        &self,
+        material: usize,
+        light: usize,
+        x: f32,
+        wl: &Wavelengths,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        counters.shading.specular_spikes += 1;
+        match self {
+            Estimator::Exact(e) => match &e.pre.spikes[material][e.light_shape[light]] {
+                Some(t) => {
+                    let v = t.lookup(x);
+                    DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)
+                }
+                None => DVec3::ZERO,
+            },
+            Estimator::PerWavelength(p) => match &p.deltas[material] {
+                Some(d) => {
+                    let mc = match wl {
+                        Wavelengths::Sampled(mc) => Some(mc),
+                        Wavelengths::Fixed => None,
+                    };
+                    p.rules.spike(d.as_ref(), light, x, mc, scratch, counters)
+                }
+                None => DVec3::ZERO,
+            },
+            Estimator::Rgb(rgb) => rgb.to_film(rgb.spike(material, light, x, counters)),
+        }
+    }
+
     /// The ambient XYZ k_a·L_a of `material` (0, counted as skipped, when there is none).
     pub fn ambient(&self, material: usize, wl: &Wavelengths, counters: &mut Counters) -> DVec3 {
         let v = match self {
@@ -211,13 +251,12 @@ impl PerWavelength {
                 _ => None,
             });
             ambient_spectrum.push(match (&scene.ambient, ka) {
-                (Some(a), Some(ka)) => {
-                    Some(Spectrum::Product(std::sync::Arc::new(ka), std::sync::Arc::new(a.radiance.clone())))
-                }
+                (Some(a), Some(ka)) => Some(Spectrum::Product(Arc::new(ka), Arc::new(a.radiance.clone()))),
                 _ => None,
             });
         }
-        Ok(PerWavelength { rules, ambient_xyz, ambient_spectrum })
+        let deltas = scene.materials.iter().map(|m| m.brdf.specular_delta()).collect();
+        Ok(PerWavelength { rules, ambient_xyz, ambient_spectrum, deltas })
     }
 }
 

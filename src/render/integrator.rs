@@ -7,6 +7,14 @@
 //! * V is a shadow ray from the surface point, offset by pbrt-v4's floating-point error bound,
 //!   traced unless the plan proves nothing can block it;
 //! * point lights are invisible to the camera; the background is black;
+//! * a material's mirror delta lobe ρ_s (HTSG's specular spike) adds, per lit point light of
+//!   radius r > 0 whose sphere the mirror ray of ω_o meets, `ρ_s(cosθ_o, λ)·I(λ)/(π r²)`: the
+//!   radiance of a uniformly emitting sphere of intensity I, the same from every distance and
+//!   under every attenuation mode (attenuation is a point light's fall-off of irradiance; the
+//!   sphere's radiance has none). Visibility is the point light's own shadow ray (to the
+//!   centre, as the plan rules). The other terms still see a point at distance d, so the spike
+//!   and the rest are consistent only to O((r/d)²) (`docs/htsg.md`). Evaluated per pixel
+//!   sample for every shading mode (a mirror image is not interpolated);
 //! * objects shaded `flat` or `gouraud` are evaluated at face centroids or vertices
 //!   ([`super::shading`]); `phong` (the default) evaluates every pixel sample.
 
@@ -40,6 +48,8 @@ pub struct LitLight {
     pub wi_l: Vec3,
     /// `scale · cosθ_i · f_att(d)`.
     pub g: f64,
+    /// Distance to the light (∞ for a directional light).
+    pub distance: f64,
 }
 
 /// Everything a worker needs, shared read-only.
@@ -151,8 +161,35 @@ impl<'a> Context<'a> {
             if shadows && self.blocked(hit, li, &ls, counters) {
                 continue;
             }
-            lit.push(LitLight { light: li, wi_l, g: ls.value * wi_l.z as f64 });
+            lit.push(LitLight { light: li, wi_l, g: ls.value * wi_l.z as f64, distance: ls.distance });
         }
+    }
+
+    /// The mirror delta lobe of `material` seen from `wo_l` under the lit lights `lit` (see the
+    /// module doc): XYZ of Σ ρ_s(cosθ_o, λ)·I(λ)/(π r²) over the lights with a radius whose
+    /// sphere the mirror ray meets; lights without a radius count in `skipped.htsg_spike`.
+    fn spikes(
+        &self,
+        material: usize,
+        wo_l: Vec3,
+        lit: &[LitLight],
+        wl: &super::estimator::Wavelengths,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        let mut xyz = DVec3::ZERO;
+        for l in lit {
+            let light = &self.scene.lights[l.light];
+            let Some(r) = light.spike_radius() else {
+                counters.skipped_spikes += 1;
+                continue;
+            };
+            if mirror_meets_sphere(wo_l, l.wi_l, l.distance, r) {
+                let v = self.estimator.spike_xyz(material, l.light, wo_l.z, wl, scratch, counters);
+                xyz += v * (light.scale / (std::f64::consts::PI * r * r));
+            }
+        }
+        xyz
     }
 
     /// The camera ray of sample `s` of pixel (px, py) and its film position.
@@ -198,13 +235,23 @@ impl<'a> Context<'a> {
             Some(Ok(h)) => h,
         };
         let object = hit.object as usize;
-        if !matches!(self.surfaces[object], Surface::Phong) {
-            let xyz = super::shading::shade(self, &hit, scratch, counters);
-            return SampleValue { film, xyz, coverage: 1.0 };
-        }
         let sc = self.scene;
         let material = sc.objects[object].material;
         let est = &self.estimator;
+        let has_delta = self.plan.materials[material].delta.is_some();
+        if !matches!(self.surfaces[object], Surface::Phong) {
+            let mut xyz = super::shading::shade(self, &hit, scratch, counters);
+            if has_delta {
+                let wl = est.wavelengths(sc, key, s, self.spp());
+                let frame = hit.shading_frame();
+                let wo_l = frame.to_local(wo);
+                let mut lit = std::mem::take(&mut scratch.lit);
+                self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
+                xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
+                scratch.lit = lit;
+            }
+            return SampleValue { film, xyz, coverage: 1.0 };
+        }
         let wl = est.wavelengths(sc, key, s, self.spp());
         let frame = hit.shading_frame();
         let wo_l = frame.to_local(wo);
@@ -214,6 +261,9 @@ impl<'a> Context<'a> {
         for l in &lit {
             xyz +=
                 l.g * est.light_xyz(sc, LightQuery { material, light: l, wo: wo_l }, &wl, scratch, counters);
+        }
+        if has_delta {
+            xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
         }
         scratch.lit = lit;
         xyz += est.ambient(material, &wl, counters);
@@ -238,11 +288,21 @@ impl<'a> Context<'a> {
         let mut lit = Vec::new();
         self.gather_lights(&hit, &frame, wo_l, true, &mut lit, &mut counters);
         let mut f = vec![0.0f32; lambda.len()];
+        let delta = sc.materials[material].brdf.specular_delta();
         for l in &lit {
             sc.materials[material].brdf.eval_lanes(l.wi_l, wo_l, lambda, &mut f);
             let light = &sc.lights[l.light];
             for (k, o) in out.iter_mut().enumerate() {
                 *o += l.g * f[k] as f64 * light.shape.spectrum.eval(lambda[k] as f64);
+            }
+            if let (Some(d), Some(r)) = (&delta, light.spike_radius())
+                && mirror_meets_sphere(wo_l, l.wi_l, l.distance, r)
+            {
+                for (k, o) in out.iter_mut().enumerate() {
+                    let lk = lambda[k] as f64;
+                    *o +=
+                        d.eval(wo_l.z as f64, lk) * light.spectral_value(lk) / (std::f64::consts::PI * r * r);
+                }
             }
         }
         if let (Some(a), Some(ka)) = (&sc.ambient, sc.materials[material].ambient_coefficient()) {
@@ -251,5 +311,39 @@ impl<'a> Context<'a> {
             }
         }
         Some(out)
+    }
+}
+
+/// Whether the mirror reflection of `wo` (shading frame, z the normal) meets the sphere of
+/// radius `r` centred at distance `d` along the unit direction `wi`: the angle between the
+/// mirror direction and `wi` is at most asin(r/d) (a point inside the sphere always sees it).
+#[inline]
+pub fn mirror_meets_sphere(wo: Vec3, wi: Vec3, d: f64, r: f64) -> bool {
+    if d <= r {
+        return true;
+    }
+    let m = DVec3::new(-wo.x as f64, -wo.y as f64, wo.z as f64).normalize();
+    let cos_a = m.dot(wi.as_dvec3().normalize());
+    let s = r / d;
+    cos_a > 0.0 && cos_a * cos_a >= 1.0 - s * s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirror_sphere_test_matches_its_angle() {
+        // light at 30° from the normal in the x–z plane, distance 4, radius 0.2: half-angle asin(0.05)
+        let wi = Vec3::new(0.5, 0.0, 0.75f32.sqrt());
+        let half = (0.2f64 / 4.0).asin();
+        for (da, inside) in [(0.0, true), (0.98, true), (1.02, false), (-0.98, true), (-1.02, false)] {
+            let t = (30.0f64).to_radians() + da * half;
+            let wo = Vec3::new(-(t.sin() as f32), 0.0, t.cos() as f32);
+            assert_eq!(mirror_meets_sphere(wo, wi, 4.0, 0.2), inside, "{da}");
+        }
+        // the mirror ray pointing away from the light never meets it
+        assert!(!mirror_meets_sphere(Vec3::new(0.5, 0.0, 0.75f32.sqrt()), wi, 4.0, 0.2));
+        assert!(mirror_meets_sphere(Vec3::Z, wi, 0.1, 0.2));
     }
 }

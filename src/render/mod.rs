@@ -155,6 +155,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderOutput, Error
     stats.shadow_rays = counters.shadow_rays;
     stats.skipped.shadow_rays = counters.skipped_shadow_rays;
     stats.skipped.ambient = counters.skipped_ambient;
+    stats.skipped.htsg_spike = counters.skipped_spikes;
     stats.shading = counters.shading;
     if film.xyz.iter().any(|p| !p.is_finite()) {
         return Err(Error::Internal("the render produced a non-finite pixel".into()));

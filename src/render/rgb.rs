@@ -57,6 +57,8 @@ enum LaneTerm {
 struct RgbMaterial {
     brdf: Arc<dyn Brdf>,
     terms: Vec<LaneTerm>,
+    /// ρ_s(x, λ) of the rebuilt model's mirror delta lobe, if it has one.
+    delta: Option<Arc<dyn ScalarSpectral>>,
 }
 
 impl RgbMaterial {
@@ -74,7 +76,8 @@ impl RgbMaterial {
                 SpectralFactor::LambdaInside => LaneTerm::LambdaInside,
             })
             .collect();
-        RgbMaterial { brdf, terms }
+        let delta = brdf.specular_delta();
+        RgbMaterial { brdf, terms, delta }
     }
 
     /// f_r at the three lanes, from the declared terms.
@@ -158,6 +161,19 @@ impl RgbData {
         counters.shading.brdf_evaluations += 1;
         counters.shading.per_wavelength_evaluations += 3;
         let c = self.lights[l.light];
+        DVec3::new(f[0] as f64 * c.x, f[1] as f64 * c.y, f[2] as f64 * c.z)
+    }
+
+    /// Linear sRGB of `ρ_s(x) · I / scale` for the mirror delta lobe of `material` under `light`:
+    /// the rebuilt model's ρ_s at the three lanes × the light's colour (the caller multiplies
+    /// by `scale/(π r²)`).
+    #[inline]
+    pub fn spike(&self, material: usize, light: usize, x: f32, counters: &mut Counters) -> DVec3 {
+        let Some(d) = &self.materials[material].delta else { return DVec3::ZERO };
+        let mut f = [0.0f32; 3];
+        d.eval_lanes(x, &LANES, &mut f);
+        counters.shading.per_wavelength_evaluations += 3;
+        let c = self.lights[light];
         DVec3::new(f[0] as f64 * c.x, f[1] as f64 * c.y, f[2] as f64 * c.z)
     }
 

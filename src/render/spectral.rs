@@ -11,7 +11,7 @@
 use glam::{DVec3, Vec3};
 
 use super::stats::Counters;
-use crate::brdf::Brdf;
+use crate::brdf::{Brdf, ScalarSpectral};
 use crate::colour::Observer;
 use crate::scene::{Light, SpectralMode};
 use crate::spectrum::quadrature::QuadratureRule;
@@ -198,6 +198,38 @@ impl LambdaRules {
                     acc += mc.w[j] * (scratch.f[j] as f64 * shape.eval(mc.lambda[j] as f64));
                 }
                 acc
+            }
+        }
+    }
+
+    /// XYZ of `ρ_s(x, λ) × S_norm(λ)` for a mirror delta lobe `delta` under light `li`, with the
+    /// rule's wavelengths (the caller multiplies by `scale/(π r²)`).
+    pub fn spike(
+        &self,
+        delta: &dyn ScalarSpectral,
+        li: usize,
+        x: f32,
+        mc: Option<&McLambdas>,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        match self {
+            LambdaRules::Deterministic { rules, lanes } => {
+                let lanes = &lanes[li];
+                scratch.f.resize(lanes.len(), 0.0);
+                delta.eval_lanes(x, lanes, &mut scratch.f);
+                counters.shading.per_wavelength_evaluations += lanes.len() as u64;
+                let w = &rules[li].weights;
+                scratch.f.iter().enumerate().map(|(k, &f)| w[k] * f as f64).sum()
+            }
+            LambdaRules::MonteCarlo { shapes, .. } => {
+                let Some(mc) = mc else { return DVec3::ZERO };
+                let n = mc.n;
+                scratch.f.resize(n, 0.0);
+                delta.eval_lanes(x, &mc.lambda[..n], &mut scratch.f);
+                counters.shading.per_wavelength_evaluations += n as u64;
+                let shape = &shapes[li].spectrum;
+                (0..n).map(|j| mc.w[j] * (scratch.f[j] as f64 * shape.eval(mc.lambda[j] as f64))).sum()
             }
         }
     }

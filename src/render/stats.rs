@@ -12,6 +12,9 @@ pub struct Shading {
     pub per_wavelength_evaluations: u64,
     /// Full evaluations at mesh vertices (Gouraud).
     pub vertex_evaluations: u64,
+    /// Mirror delta lobes rendered: camera hits whose mirror ray meets the sphere of a lit
+    /// point light with a radius (`scene::light`), one per (sample, light).
+    pub specular_spikes: u64,
 }
 
 pub use crate::plan::precompute::Precompute;
@@ -27,7 +30,8 @@ pub struct Skipped {
     pub bvh: u64,
     /// HTSG series evaluations skipped (g below threshold).
     pub htsg_series: u64,
-    /// HTSG specular spikes skipped (not visible to point lights).
+    /// Mirror delta lobes (HTSG's specular spike) that would need a radius: one per (camera
+    /// hit on a material with a delta lobe, lit light without a radius).
     pub htsg_spike: u64,
 }
 
@@ -73,6 +77,7 @@ pub struct Counters {
     pub shadow_rays: u64,
     pub skipped_shadow_rays: u64,
     pub skipped_ambient: u64,
+    pub skipped_spikes: u64,
     pub shading: Shading,
 }
 
@@ -82,6 +87,8 @@ impl std::ops::AddAssign for Counters {
         self.shadow_rays += o.shadow_rays;
         self.skipped_shadow_rays += o.skipped_shadow_rays;
         self.skipped_ambient += o.skipped_ambient;
+        self.skipped_spikes += o.skipped_spikes;
+        self.shading.specular_spikes += o.shading.specular_spikes;
         self.shading.brdf_evaluations += o.shading.brdf_evaluations;
         self.shading.per_wavelength_evaluations += o.shading.per_wavelength_evaluations;
         self.shading.vertex_evaluations += o.shading.vertex_evaluations;
@@ -107,6 +114,7 @@ mod tests {
             "shading.brdf_evaluations",
             "shading.per_wavelength_evaluations",
             "shading.vertex_evaluations",
+            "shading.specular_spikes",
             "precompute.tables",
             "precompute.nodes",
             "precompute.bytes",

@@ -13,6 +13,12 @@
 //! Directional light (spectral irradiance at normal incidence [W m⁻² nm⁻¹]):
 //! `irradiance_scale = s`: `E(λ) = s·S(λ)`, or `luminous_scale = s`: `E(λ) = s·S_norm(λ)`.
 //!
+//! A point light may carry a radius `radius_m` (metres of the scene, ≥ 0, default 0) used for
+//! one thing only: the mirror delta lobe of a material ([`crate::brdf::Brdf::specular_delta`])
+//! sees the light as a uniformly emitting sphere of that radius, whose radiance is
+//! `L(λ) = I(λ)/(π r²)` from any distance (intensity `I = L π r²`, no 1/d²). Every other term
+//! still treats the light as a point (`docs/htsg.md`, "The specular spike").
+//!
 //! Irradiance at a surface point: `E(λ) = I(λ) cosθ_i f_att(d)`, `f_att` one of
 //! `inverse-square` 1/d² (default), `quadratic` 1/(a + b d + c d²) (no min(1, ·) clamp unless
 //! `clamp = true`), `none` 1.
@@ -156,6 +162,8 @@ pub struct Light {
     pub shape: Arc<LightShape>,
     pub scale: f64,
     pub attenuation: Attenuation,
+    /// Radius [m] of the sphere the mirror delta lobe sees (point lights; 0: a point).
+    pub radius_m: f64,
 }
 
 impl Light {
@@ -209,7 +217,29 @@ impl Light {
             }
             k => k,
         };
-        Ok(Light { kind, shape, scale, attenuation })
+        Ok(Light { kind, shape, scale, attenuation, radius_m: 0.0 })
+    }
+
+    /// The light with radius `r` [m] for the mirror delta lobe: finite and ≥ 0, point lights
+    /// only.
+    pub fn with_radius(self, r: f64) -> Result<Light, InputError> {
+        if !(r >= 0.0 && r.is_finite()) {
+            return Err(InputError::msg(format!("`radius_m` is {r}; it must be finite and ≥ 0 (metres)")));
+        }
+        if r > 0.0 && !matches!(self.kind, LightKind::Point { .. }) {
+            return Err(InputError::msg("`radius_m` is for point lights"));
+        }
+        Ok(Light { radius_m: r, ..self })
+    }
+
+    /// The radius the mirror delta lobe sees: `Some(r)` for a point light with r > 0, `None`
+    /// where the spike is delta × delta (radius 0, directional lights).
+    #[inline]
+    pub fn spike_radius(&self) -> Option<f64> {
+        match self.kind {
+            LightKind::Point { .. } if self.radius_m > 0.0 => Some(self.radius_m),
+            _ => None,
+        }
     }
 
     /// I(λ) (point) or E⊥(λ) (directional) at one wavelength, f64.
@@ -302,5 +332,14 @@ mod tests {
         assert!(Light::new(p, "e", &e, LightUnit::IntensityScale(-1.0), Attenuation::None).is_err());
         let d = LightKind::Directional { direction: DVec3::NEG_Y };
         assert!(Light::new(d, "e", &e, LightUnit::PowerW(1.0), Attenuation::None).is_err());
+        let pl = Light::new(p, "e", &e, LightUnit::IntensityScale(1.0), Attenuation::None).unwrap();
+        for r in [-0.1, f64::NAN, f64::INFINITY] {
+            assert!(pl.clone().with_radius(r).is_err(), "{r}");
+        }
+        assert_eq!(pl.clone().spike_radius(), None);
+        assert_eq!(pl.with_radius(0.25).unwrap().spike_radius(), Some(0.25));
+        let dl = Light::new(d, "e", &e, LightUnit::IrradianceScale(1.0), Attenuation::None).unwrap();
+        assert!(dl.clone().with_radius(0.1).is_err());
+        assert_eq!(dl.with_radius(0.0).unwrap().spike_radius(), None);
     }
 }

@@ -69,6 +69,7 @@ pub(super) struct LightToml {
     pub luminous_scale: Option<Spanned<f64>>,
     pub irradiance_scale: Option<Spanned<f64>>,
     pub attenuation: Option<Spanned<Value>>,
+    pub radius_m: Option<Spanned<f64>>,
 }
 
 /// One step of an object's `transform` list.

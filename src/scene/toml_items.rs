@@ -379,7 +379,20 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
     if let (LightKind::Directional { .. }, Some(a)) = (kind, &t.attenuation) {
         return at.err(a.span(), "a directional light has no distance fall-off (remove `attenuation`)");
     }
-    Light::new(kind, &name, &s, unit, attenuation).map_err(at.locate(l.span()))
+    let light = Light::new(kind, &name, &s, unit, attenuation).map_err(at.locate(l.span()))?;
+    match &t.radius_m {
+        None => Ok(light),
+        Some(r) => {
+            if matches!(kind, LightKind::Directional { .. }) {
+                return at.err(r.span(), "`radius_m` is for point lights");
+            }
+            let v = *r.get_ref();
+            if !(v >= 0.0 && v.is_finite()) {
+                return at.err(r.span(), format!("`radius_m` is {v}; it must be finite and ≥ 0 (metres)"));
+            }
+            light.with_radius(v).map_err(at.locate(r.span()))
+        }
+    }
 }
 
 fn attenuation(at: &At, a: &Spanned<Value>) -> Result<Attenuation, InputError> {
