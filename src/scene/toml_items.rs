@@ -386,11 +386,7 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
             if matches!(kind, LightKind::Directional { .. }) {
                 return at.err(r.span(), "`radius_m` is for point lights");
             }
-            let v = *r.get_ref();
-            if !(v >= 0.0 && v.is_finite()) {
-                return at.err(r.span(), format!("`radius_m` is {v}; it must be finite and ≥ 0 (metres)"));
-            }
-            light.with_radius(v).map_err(at.locate(r.span()))
+            light.with_radius(*r.get_ref()).map_err(at.locate(r.span()))
         }
     }
 }
