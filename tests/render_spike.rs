@@ -196,16 +196,27 @@ fn every_spectral_mode_renders_the_same_spike() {
     let auto = spike_of("auto");
     let grid = spike_of("grid:1");
     let centre = (W / 2 * W + W / 2) as usize;
+    let mut worst = 0.0f64;
     for (a, g) in auto.iter().zip(&grid) {
         // the auto table holds |ΔXYZ| ≤ 1e-5·Y_light, f32 values; grid:1 f32 lanes
+        worst = worst.max((*a - *g).abs().max_element() / auto[centre].y);
         assert!((*a - *g).abs().max_element() <= 2e-5 * auto[centre].y, "{a} vs {g}");
     }
-    for mode in ["grid:5", "quadrature:8", "hero:4", "rgb", "rgb:point"] {
+    eprintln!("auto vs grid:1: max |ΔXYZ| of the spike {worst:.2e} of its Y");
+    // Y of the spike summed over the disc, against auto: grid:5 to 1e-3, 8 Gauss nodes to 5e-3 (copper's Fresnel edge near 570 nm), 4 hero
+    // wavelengths per pixel over ≈ 200 pixels to 3 %, the rgb modes (a different reduction of
+    // n, k and the light) to 5 %
+    let disc_y = |s: &[DVec3]| s.iter().zip(&miss).filter(|(_, m)| **m < 0.0).map(|(v, _)| v.y).sum::<f64>();
+    let auto_y = disc_y(&auto);
+    for (mode, tol) in
+        [("grid:5", 1e-3), ("quadrature:8", 5e-3), ("hero:4", 0.03), ("rgb", 0.05), ("rgb:point", 0.05)]
+    {
         let s = spike_of(mode);
         let (seen, want, wrong) = footprints(&s, &miss);
         assert_eq!((wrong, seen), (0, want), "{mode}");
-        let rel = (s[centre].y - auto[centre].y).abs() / auto[centre].y;
-        assert!(rel < 0.2, "{mode}: Y {} vs auto {}", s[centre].y, auto[centre].y);
+        let rel = (disc_y(&s) - auto_y).abs() / auto_y;
+        eprintln!("{mode}: disc Y rel. difference to auto {rel:.2e}");
+        assert!(rel < tol, "{mode}: disc Y {} vs auto {auto_y} ({rel:e})", disc_y(&s));
     }
 }
 
