@@ -198,9 +198,10 @@ fn every_spectral_mode_renders_the_same_spike() {
     let centre = (W / 2 * W + W / 2) as usize;
     let mut worst = 0.0f64;
     for (a, g) in auto.iter().zip(&grid) {
-        // the auto table holds |ΔXYZ| ≤ 1e-5·Y_light, f32 values; grid:1 f32 lanes
+        // to rounding: the auto table (midpoint error ≤ 1e-5·Y_light, measured 1.5e-8 of the
+        // spike's Y) against grid:1's f32 lanes
         worst = worst.max((*a - *g).abs().max_element() / auto[centre].y);
-        assert!((*a - *g).abs().max_element() <= 2e-5 * auto[centre].y, "{a} vs {g}");
+        assert!((*a - *g).abs().max_element() <= 1e-6 * auto[centre].y, "{a} vs {g}");
     }
     eprintln!("auto vs grid:1: max |ΔXYZ| of the spike {worst:.2e} of its Y");
     // Y of the spike summed over the disc, against auto: grid:5 to 1e-3, 8 Gauss nodes to 5e-3 (copper's Fresnel edge near 570 nm), 4 hero
