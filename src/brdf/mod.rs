@@ -40,14 +40,18 @@ pub mod lambert;
 pub mod lommel_seeliger;
 pub mod metal_params;
 pub mod microfacet;
+pub mod minnaert;
+pub mod oren_nayar;
 pub mod phong;
 pub mod plastic;
 pub mod poulin_fournier;
 pub mod registry;
 pub mod roughplastic;
 pub mod schlick;
+pub mod smooth_conductor;
 pub mod strauss;
 pub mod torrance_sparrow;
+pub mod ward;
 
 use std::fmt::Debug;
 use std::sync::Arc;
@@ -56,7 +60,9 @@ use glam::Vec3;
 
 use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
 
-pub use registry::{ModelInfo, ParamDefault, ParamKind, ParamSpec, ParamValue, Params, lookup, models};
+pub use registry::{
+    MetalUse, ModelInfo, ParamDefault, ParamKind, ParamSpec, ParamValue, Params, lookup, models,
+};
 
 /// A spectral function of one scalar `x` (for example conductor Fresnel `F(cosθ_d, λ)`).
 pub trait ScalarSpectral: Send + Sync + Debug {
