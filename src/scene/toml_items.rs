@@ -379,7 +379,16 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
     if let (LightKind::Directional { .. }, Some(a)) = (kind, &t.attenuation) {
         return at.err(a.span(), "a directional light has no distance fall-off (remove `attenuation`)");
     }
-    Light::new(kind, &name, &s, unit, attenuation).map_err(at.locate(l.span()))
+    let light = Light::new(kind, &name, &s, unit, attenuation).map_err(at.locate(l.span()))?;
+    match &t.radius_m {
+        None => Ok(light),
+        Some(r) => {
+            if matches!(kind, LightKind::Directional { .. }) {
+                return at.err(r.span(), "`radius_m` is for point lights");
+            }
+            light.with_radius(*r.get_ref()).map_err(at.locate(r.span()))
+        }
+    }
 }
 
 fn attenuation(at: &At, a: &Spanned<Value>) -> Result<Attenuation, InputError> {
