@@ -1,6 +1,7 @@
 //! Subcommands, one file each, and the mapping of errors to exit codes.
 
 mod brdf;
+mod convergence;
 mod diff;
 mod fresnel;
 mod plan;
@@ -21,6 +22,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Error against render time per spectral mode (CSV, SVG plot, HTML report).
+    Convergence(convergence::ConvergenceArgs),
     /// Compare two images by conventions §5 (ΔE00 over lit pixels, RMSE).
     Diff(diff::DiffArgs),
     /// Print the render plan of a scene: per-λ work, what is factored out, what is skipped.
@@ -37,6 +40,7 @@ enum Command {
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
+        Command::Convergence(a) => convergence::run(a),
         Command::Diff(a) => diff::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Render(a) => render::run(a),

@@ -1,6 +1,7 @@
 //! Reports: figures and tables written by the CLI and the benches. [`svg`] is a tiny plotting
 //! module without dependencies.
 
+pub mod convergence;
 pub mod svg;
 
 use crate::colour::{Observer, srgb};

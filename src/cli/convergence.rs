@@ -1,0 +1,147 @@
+//! `prism convergence SCENE -o DIR [--modes LIST] [--max-seconds S] [--reference FILE]
+//! [--ref-spp N] [--max-spp N] [--fixed-spp N] [--threads T] [--width W --height H] [-D ...]`:
+//! error against render time per spectral mode (conventions §5; `prism::report::convergence`).
+//! Writes DIR/error_vs_time.csv, DIR/error_vs_time.svg and DIR/index.html, each atomically.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use prism::error::{Error, InputError};
+use prism::output::{atomic_write, read::read_linear};
+use prism::report::convergence::{self, Options, Sweep};
+use prism::scene;
+
+#[derive(Args, Debug)]
+pub struct ConvergenceArgs {
+    /// Scene file (.toml or Mitsuba .xml).
+    pub scene: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(short = 'o', long = "output")]
+    pub output: PathBuf,
+    /// Comma-separated curves: a spectral mode sweeps spp (auto, hero:N, visible:N,
+    /// quadrature:K, grid:Δ, rgb); `quadrature` sweeps K and `grid` sweeps Δ at --fixed-spp.
+    #[arg(long, default_value = "auto,hero:4,visible:4,quadrature,grid,rgb")]
+    pub modes: String,
+    /// Time budget per step: a curve stops before a render predicted to take longer.
+    #[arg(long, default_value_t = 10.0)]
+    pub max_seconds: f64,
+    /// Reference image (an EXR written by prism, linear sRGB, the render's size) instead of
+    /// rendering one.
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+    /// Samples per pixel of the grid:1 references (conventions §5: ≥ 256 for claims).
+    #[arg(long, default_value_t = 256)]
+    pub ref_spp: u32,
+    /// Largest spp of the spp sweeps.
+    #[arg(long, default_value_t = 64)]
+    pub max_spp: u32,
+    /// spp of the K and Δ sweeps.
+    #[arg(long, default_value_t = 4)]
+    pub fixed_spp: u32,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Override the image width (alone: the height follows the aspect ratio).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Override the image height (alone: the width follows the aspect ratio).
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Mitsuba scene parameter: replaces $NAME in the scene (repeatable).
+    #[arg(short = 'D', value_name = "NAME=VALUE")]
+    pub define: Vec<String>,
+}
+
+fn bad(flag: &str, msg: String) -> Error {
+    Error::Input(InputError::msg(msg).in_file(flag))
+}
+
+fn check(a: &ConvergenceArgs) -> Result<Vec<Sweep>, Error> {
+    if !(a.max_seconds > 0.0 && a.max_seconds.is_finite()) {
+        return Err(bad("--max-seconds", format!("{} must be a positive number of seconds", a.max_seconds)));
+    }
+    for (flag, v) in [("--ref-spp", a.ref_spp), ("--max-spp", a.max_spp), ("--fixed-spp", a.fixed_spp)] {
+        if v == 0 || v > 1 << 16 {
+            return Err(bad(flag, format!("{v} must be in 1..=65536")));
+        }
+    }
+    if a.threads == Some(0) {
+        return Err(bad("--threads", "--threads must be at least 1".into()));
+    }
+    if a.output.exists() && !a.output.is_dir() {
+        return Err(bad("--output", format!("`{}` exists and is not a directory", a.output.display())));
+    }
+    let sweeps = a
+        .modes
+        .split(',')
+        .map(str::trim)
+        .filter(|m| !m.is_empty())
+        .map(|m| Sweep::parse(m).map_err(|e| Error::Input(e.in_file("--modes"))))
+        .collect::<Result<Vec<_>, _>>()?;
+    if sweeps.is_empty() {
+        return Err(bad("--modes", "no modes given".into()));
+    }
+    Ok(sweeps)
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), Error> {
+    atomic_write(path, |tmp| std::fs::write(tmp, text.as_bytes()).map_err(|e| Error::write(path, e)))
+}
+
+pub fn run(a: ConvergenceArgs) -> Result<(), Error> {
+    let sweeps = check(&a)?;
+    let (mut sc, notes) = scene::mitsuba::load_any(&a.scene, &a.define)?;
+    notes.iter().for_each(|n| eprintln!("note: {n}"));
+    let (w0, h0) = (sc.camera.width as f64, sc.camera.height as f64);
+    let (w, h) = match (a.width, a.height) {
+        (Some(w), Some(h)) => (w, h),
+        (Some(w), None) => (w, ((w as f64) * h0 / w0).round().max(1.0) as u32),
+        (None, Some(h)) => (((h as f64) * w0 / h0).round().max(1.0) as u32, h),
+        (None, None) => (sc.camera.width, sc.camera.height),
+    };
+    if w == 0 || h == 0 || w > 1 << 14 || h > 1 << 14 {
+        return Err(bad(
+            "--width/--height",
+            format!("resolution {w}×{h} must be positive and at most 16384 per side"),
+        ));
+    }
+    sc.camera.width = w;
+    sc.camera.height = h;
+    if sc.settings.filter != scene::Filter::Box {
+        eprintln!("note: every render uses the box filter (the pixel-integrated reference is box-filtered)");
+    }
+    let reference = match &a.reference {
+        Some(p) => Some(read_linear(p)?),
+        None => None,
+    };
+    std::fs::create_dir_all(&a.output).map_err(|e| Error::write(&a.output, e))?;
+    let opts = Options {
+        sweeps,
+        max_seconds: a.max_seconds,
+        max_spp: a.max_spp,
+        fixed_spp: a.fixed_spp,
+        ref_spp: a.ref_spp,
+        threads: a.threads,
+        reference,
+    };
+    let mut step = 0usize;
+    let mut progress = |line: &str| {
+        step += 1;
+        eprintln!("convergence [{step}] {line}");
+    };
+    let mut report = convergence::measure(&sc, &opts, &mut progress)?;
+    report.scene =
+        a.scene.file_name().map_or_else(|| a.scene.display().to_string(), |n| n.to_string_lossy().into());
+    if let Some(p) = &a.reference {
+        report.reference = format!("{} (read)", p.display());
+    }
+    write_text(&a.output.join("error_vs_time.csv"), &report.csv())?;
+    write_text(&a.output.join("error_vs_time.svg"), &report.svg())?;
+    write_text(&a.output.join("index.html"), &report.html(&convergence::machine()))?;
+    eprintln!(
+        "convergence: wrote {}/{{error_vs_time.csv, error_vs_time.svg, index.html}}",
+        a.output.display()
+    );
+    Ok(())
+}
