@@ -120,6 +120,15 @@ fn header(out: &mut String, title: &str, subtitle: &str) {
 }
 
 fn legend(out: &mut String, series: &[Series], x: f64, y: f64) {
+    // a light backdrop so that curves running under the legend do not hide it
+    let wide = series.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as f64 * 7.0 + 40.0;
+    let _ = writeln!(
+        out,
+        "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{wide:.1}\" height=\"{:.1}\" fill=\"white\" fill-opacity=\"0.8\"/>",
+        x - 6.0,
+        y - 12.0,
+        18.0 * series.len() as f64 + 6.0
+    );
     for (i, s) in series.iter().enumerate() {
         let yy = y + 18.0 * i as f64;
         let dash = if s.dashed { " stroke-dasharray=\"6 4\"" } else { "" };
@@ -294,8 +303,12 @@ impl LinePlot {
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
             if lo.is_finite() { if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) } } else { (0.0, 1.0) }
         };
-        let (xa, xb) = range(&|p| tf(p.0, self.log_x));
-        let (ya, yb) = range(&|p| tf(p.1, self.log_y));
+        // log axes: 3 % of the span as a margin, so that a curve on the range's edge stays visible
+        let pad = |(a, b): (f64, f64), log: bool| {
+            if log { (a - 0.03 * (b - a), b + 0.03 * (b - a)) } else { (a, b) }
+        };
+        let (xa, xb) = pad(range(&|p| tf(p.0, self.log_x)), self.log_x);
+        let (ya, yb) = pad(range(&|p| tf(p.1, self.log_y)), self.log_y);
         let px = |v: f64| x0 + (tf(v, self.log_x) - xa) / (xb - xa) * (x1 - x0);
         let py = |v: f64| y0 - (tf(v, self.log_y) - ya) / (yb - ya) * (y0 - y1);
         let _ = writeln!(
@@ -306,8 +319,10 @@ impl LinePlot {
         );
         let ticks = |a: f64, b: f64, log: bool| -> Vec<f64> {
             if log {
+                // decades; over fewer than three decades also 2 and 5 × 10^k
+                let steps: &[f64] = if b - a < 3.0 { &[1.0, 2.0, 5.0] } else { &[1.0] };
                 (a.floor() as i64..=b.ceil() as i64)
-                    .map(|e| 10f64.powi(e as i32))
+                    .flat_map(|e| steps.iter().map(move |m| m * 10f64.powi(e as i32)))
                     .filter(|v| {
                         let l = v.log10();
                         l >= a - 1e-9 && l <= b + 1e-9
