@@ -93,21 +93,7 @@ pub fn run(a: ConvergenceArgs) -> Result<(), Error> {
     let sweeps = check(&a)?;
     let (mut sc, notes) = scene::mitsuba::load_any(&a.scene, &a.define)?;
     notes.iter().for_each(|n| eprintln!("note: {n}"));
-    let (w0, h0) = (sc.camera.width as f64, sc.camera.height as f64);
-    let (w, h) = match (a.width, a.height) {
-        (Some(w), Some(h)) => (w, h),
-        (Some(w), None) => (w, ((w as f64) * h0 / w0).round().max(1.0) as u32),
-        (None, Some(h)) => (((h as f64) * w0 / h0).round().max(1.0) as u32, h),
-        (None, None) => (sc.camera.width, sc.camera.height),
-    };
-    if w == 0 || h == 0 || w > 1 << 14 || h > 1 << 14 {
-        return Err(bad(
-            "--width/--height",
-            format!("resolution {w}×{h} must be positive and at most 16384 per side"),
-        ));
-    }
-    sc.camera.width = w;
-    sc.camera.height = h;
+    super::resize(&mut sc, a.width, a.height, 1 << 14)?;
     if sc.settings.filter != scene::Filter::Box {
         eprintln!("note: every render uses the box filter (the pixel-integrated reference is box-filtered)");
     }

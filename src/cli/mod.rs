@@ -104,6 +104,34 @@ fn usage_error(e: clap::Error) -> i32 {
 }
 
 /// Print to stdout, ignoring a closed pipe (`prism ... | head`).
+/// `--width` / `--height`: set the image size; one of them alone keeps the scene's aspect
+/// ratio. Each side must be in 1..=`max_side`.
+pub(crate) fn resize(
+    sc: &mut prism::scene::Scene,
+    width: Option<u32>,
+    height: Option<u32>,
+    max_side: u32,
+) -> Result<(), Error> {
+    let (w0, h0) = (sc.camera.width as f64, sc.camera.height as f64);
+    let (w, h) = match (width, height) {
+        (Some(w), Some(h)) => (w, h),
+        (Some(w), None) => (w, ((w as f64) * h0 / w0).round().max(1.0) as u32),
+        (None, Some(h)) => (((h as f64) * w0 / h0).round().max(1.0) as u32, h),
+        (None, None) => (sc.camera.width, sc.camera.height),
+    };
+    if w == 0 || h == 0 || w > max_side || h > max_side {
+        return Err(Error::Input(
+            prism::error::InputError::msg(format!(
+                "resolution {w}×{h} must be positive and at most {max_side} per side"
+            ))
+            .in_file("--width/--height"),
+        ));
+    }
+    sc.camera.width = w;
+    sc.camera.height = h;
+    Ok(())
+}
+
 pub fn out(text: &str) {
     use std::io::Write;
     let mut o = std::io::stdout().lock();

@@ -117,21 +117,7 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     if a.tile == 0 {
         return Err(bad("--tile", "--tile must be at least 1".into()));
     }
-    let (w0, h0) = (sc.camera.width as f64, sc.camera.height as f64);
-    let (w, h) = match (a.width, a.height) {
-        (Some(w), Some(h)) => (w, h),
-        (Some(w), None) => (w, ((w as f64) * h0 / w0).round().max(1.0) as u32),
-        (None, Some(h)) => (((h as f64) * w0 / h0).round().max(1.0) as u32, h),
-        (None, None) => (sc.camera.width, sc.camera.height),
-    };
-    if w == 0 || h == 0 || w > 1 << 16 || h > 1 << 16 {
-        return Err(bad(
-            "--width/--height",
-            format!("resolution {w}×{h} must be positive and at most 65536 per side"),
-        ));
-    }
-    sc.camera.width = w;
-    sc.camera.height = h;
+    super::resize(&mut sc, a.width, a.height, 1 << 16)?;
 
     let show = !a.quiet && std::io::stderr().is_terminal();
     let bar = if show {
@@ -187,8 +173,8 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
         eprintln!(
             "{}: {}×{} {} spp {} in {:.3} s ({} camera rays, {} shadow rays, {} per-λ evaluations)",
             a.output.display(),
-            w,
-            h,
+            sc.camera.width,
+            sc.camera.height,
             s.spp,
             s.spectral_mode,
             s.seconds.render,
