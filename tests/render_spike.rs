@@ -22,6 +22,17 @@ const I0: f64 = 40.0;
 /// The plane scene: camera at angle `theta_deg` from the normal looking at the point whose
 /// mirror ray hits the light's centre (0, h, 0) straight on.
 fn spike_scene(theta_deg: f64, h: f64, r: f64, mode: &str) -> Scene {
+    spike_scene_with(
+        theta_deg,
+        h,
+        r,
+        mode,
+        "model = \"htsg\"\nmetal = \"Cu\"\nsigma0_um = 0.01\ntau_um = 1.0",
+    )
+}
+
+/// [`spike_scene`] with another material (TOML lines of `[materials.cu]`).
+fn spike_scene_with(theta_deg: f64, h: f64, r: f64, mode: &str, material: &str) -> Scene {
     let t = theta_deg.to_radians();
     let target = DVec3::new(-h * t.tan(), 0.0, 0.0);
     let v = DVec3::new(t.sin(), -t.cos(), 0.0);
@@ -48,10 +59,7 @@ intensity_scale = {I0}
 radius_m = {r}
 
 [materials.cu]
-model = "htsg"
-metal = "Cu"
-sigma0_um = 0.01
-tau_um = 1.0
+{material}
 
 [[objects]]
 shape = "plane"
@@ -235,4 +243,43 @@ fn the_plan_says_whether_the_spike_is_rendered() {
     let d = without.materials[0].delta.as_ref().unwrap();
     assert!(!d.rendered && d.lights.is_empty() && d.reason.starts_with("spike not rendered (delta × delta)"));
     assert_ne!(with.hash, without.hash);
+}
+
+/// Mitsuba's smooth conductor (`smooth-conductor`): black under a point light without a radius,
+/// and with one exactly the light sphere's radiance I/(π r²) times the exact conductor Fresnel
+/// on the disc it subtends (the Fresnel computed here from the metal's n, k, not through the
+/// model).
+#[test]
+fn a_smooth_conductor_mirrors_the_light_sphere_and_is_black_elsewhere() {
+    let (h, r) = (2.0, 0.5);
+    let au = prism::spectrum::metals::Library::new().metal("Au").unwrap();
+    let d65 = illuminant_spectrum("D65").unwrap();
+    let cmf = Observer::Cie1931_2.cmf();
+    for theta in [0.0, 35.0] {
+        let mat = "model = \"smooth-conductor\"\nmetal = \"Au\"";
+        let (dark, _) = film(&spike_scene_with(theta, h, 0.0, "auto", mat));
+        assert!(dark.iter().all(|v| *v == DVec3::ZERO), "θ {theta}: a mirror under a point light is black");
+        let sc = spike_scene_with(theta, h, r, "auto", mat);
+        let (img, stats) = film(&sc);
+        let x = theta.to_radians().cos();
+        let mut expect = DVec3::ZERO;
+        for i in 0..N_1NM {
+            let l = LAMBDA_MIN + i as f64;
+            let f = prism::brdf::conductor::conductor_f64(x, au.n.eval(l), au.k.eval(l));
+            expect += cmf.xyz[i] * (f * I0 * d65.eval(l) / (std::f64::consts::PI * r * r));
+        }
+        expect /= cmf.y_sum;
+        let miss = mirror_miss(&sc, h, r);
+        let mut inside = 0;
+        for (v, m) in img.iter().zip(&miss) {
+            if *m < -1e-4 {
+                inside += 1;
+                let e = (*v - expect).abs().max_element() / expect.y;
+                assert!(e < 2e-5, "θ {theta}: {v} vs {expect} ({e:e})");
+            } else if *m > 1e-4 {
+                assert_eq!(*v, DVec3::ZERO, "θ {theta}: light outside the mirror image");
+            }
+        }
+        assert!(inside > 150 && stats.shading.specular_spikes >= inside as u64, "θ {theta}: {inside}");
+    }
 }
