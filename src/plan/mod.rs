@@ -162,65 +162,10 @@ impl Plan {
 
     /// Plan `scene` as if its spectral mode were `mode`.
     pub fn build_for(scene: &Scene, mode: SpectralMode) -> Plan {
-        let mut shapes: Vec<ShapeEntry> = Vec::new();
-        let mut light_shape = Vec::new();
-        for (li, l) in scene.lights.iter().enumerate() {
-            let idx = match shapes.iter().position(|s| s.key == l.shape.key) {
-                Some(i) => i,
-                None => {
-                    shapes.push(ShapeEntry {
-                        name: l.shape.name.clone(),
-                        key: l.shape.key,
-                        lights: Vec::new(),
-                    });
-                    shapes.len() - 1
-                }
-            };
-            shapes[idx].lights.push(li);
-            light_shape.push(idx);
-        }
+        let (shapes, light_shape) = light_shapes(scene);
         let mut sweep_evals = 0;
-        let materials = scene
-            .materials
-            .iter()
-            .map(|m| {
-                let terms = m
-                    .brdf
-                    .terms()
-                    .iter()
-                    .enumerate()
-                    .map(|(t, term)| {
-                        let factor = match &term.factor {
-                            SpectralFactor::Spectrum(s) => match s.as_constant() {
-                                Some(c) => format!("constant {c}"),
-                                None => "spectrum of λ".to_string(),
-                            },
-                            SpectralFactor::OfScalar(f) => f.describe(),
-                            SpectralFactor::LambdaInside => "λ inside the lobe".to_string(),
-                        };
-                        let how = if mode != SpectralMode::Auto {
-                            TermHow::PerWavelength
-                        } else {
-                            match &term.factor {
-                                SpectralFactor::Spectrum(_) => TermHow::Separable,
-                                SpectralFactor::OfScalar(_) => TermHow::Table,
-                                SpectralFactor::LambdaInside => {
-                                    let (k, de, evals) =
-                                        sweep::choose_nodes(m.brdf.as_ref(), t, scene, QUADRATURE_TARGET_DE);
-                                    sweep_evals += evals;
-                                    TermHow::Quadrature { k, sweep_de: de }
-                                }
-                            }
-                        };
-                        TermPlan { name: term.name, how, factor }
-                    })
-                    .collect();
-                let ambient =
-                    scene.ambient.is_some() && m.ambient_coefficient().is_some_and(|k| k.max_visible() > 0.0);
-                let delta = delta_plan(scene, m.brdf.as_ref());
-                MaterialPlan { name: m.name.clone(), model: m.brdf.id(), terms, ambient, delta }
-            })
-            .collect();
+        let materials =
+            scene.materials.iter().map(|m| material_plan(scene, m, mode, &mut sweep_evals)).collect();
         let mut plan = Plan {
             source: scene.source.clone(),
             mode,
@@ -265,6 +210,68 @@ impl Plan {
             })
             .sum()
     }
+}
+
+/// The distinct light spectrum shapes, and each light's shape index.
+fn light_shapes(scene: &Scene) -> (Vec<ShapeEntry>, Vec<usize>) {
+    let mut shapes: Vec<ShapeEntry> = Vec::new();
+    let mut light_shape = Vec::new();
+    for (li, l) in scene.lights.iter().enumerate() {
+        let idx = match shapes.iter().position(|s| s.key == l.shape.key) {
+            Some(i) => i,
+            None => {
+                shapes.push(ShapeEntry { name: l.shape.name.clone(), key: l.shape.key, lights: Vec::new() });
+                shapes.len() - 1
+            }
+        };
+        shapes[idx].lights.push(li);
+        light_shape.push(idx);
+    }
+    (shapes, light_shape)
+}
+
+/// How each declared term of material `m` is integrated over λ in `mode` (`sweep_evals` counts
+/// the per-λ evaluations spent choosing quadrature node counts), its ambient and its delta lobe.
+fn material_plan(
+    scene: &Scene,
+    m: &crate::scene::Material,
+    mode: SpectralMode,
+    sweep_evals: &mut u64,
+) -> MaterialPlan {
+    let terms = m
+        .brdf
+        .terms()
+        .iter()
+        .enumerate()
+        .map(|(t, term)| {
+            let factor = match &term.factor {
+                SpectralFactor::Spectrum(s) => match s.as_constant() {
+                    Some(c) => format!("constant {c}"),
+                    None => "spectrum of λ".to_string(),
+                },
+                SpectralFactor::OfScalar(f) => f.describe(),
+                SpectralFactor::LambdaInside => "λ inside the lobe".to_string(),
+            };
+            let how = if mode != SpectralMode::Auto {
+                TermHow::PerWavelength
+            } else {
+                match &term.factor {
+                    SpectralFactor::Spectrum(_) => TermHow::Separable,
+                    SpectralFactor::OfScalar(_) => TermHow::Table,
+                    SpectralFactor::LambdaInside => {
+                        let (k, de, evals) =
+                            sweep::choose_nodes(m.brdf.as_ref(), t, scene, QUADRATURE_TARGET_DE);
+                        *sweep_evals += evals;
+                        TermHow::Quadrature { k, sweep_de: de }
+                    }
+                }
+            };
+            TermPlan { name: term.name, how, factor }
+        })
+        .collect();
+    let ambient = scene.ambient.is_some() && m.ambient_coefficient().is_some_and(|k| k.max_visible() > 0.0);
+    let delta = delta_plan(scene, m.brdf.as_ref());
+    MaterialPlan { name: m.name.clone(), model: m.brdf.id(), terms, ambient, delta }
 }
 
 /// FNV-1a, 64 bit.
