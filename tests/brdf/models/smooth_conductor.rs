@@ -18,7 +18,7 @@ pub static ROW: Row = Row {
     albedo_slack: 0.0,
     albedo_accuracy: 1e-9,
     // the Mitsuba reader's `conductor` is this model, checked there against Mitsuba's semantics
-    oracle: Oracle::TestFile("tests/mitsuba_scenes.rs"),
+    oracle: Oracle::TestFile("tests/mitsuba_bsdfs.rs"),
     limits: &[(
         "f_r is 0 for every pair; the delta lobe's reflectance is the exact conductor Fresnel",
         black_with_a_fresnel_delta,
