@@ -13,25 +13,13 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
 
+mod common;
+
+use common::pairs;
 use glam::Vec3;
 use prism::brdf::{Brdf, ParamValue, lookup, metal_params, models};
 use prism::spectrum::metals::Library;
 use prism::spectrum::{OutOfRange, Spectrum, Tabulated};
-
-fn pairs(n: usize) -> Vec<(Vec3, Vec3)> {
-    let mut s = 0x9E37_79B9_7F4A_7C15u64;
-    let mut u = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut d = || {
-        let ct = u().max(1e-4);
-        let st = (1.0 - ct * ct).sqrt();
-        let p = 2.0 * std::f64::consts::PI * u();
-        Vec3::new((st * p.cos()) as f32, (st * p.sin()) as f32, ct as f32)
-    };
-    (0..n).map(|_| (d(), d())).collect()
-}
 
 fn rate<const N: usize>(m: &dyn Brdf, pairs: &[(Vec3, Vec3)]) -> f64 {
     let lambda: [f32; N] = std::array::from_fn(|i| 400.0 + 300.0 * i as f32 / N as f32);

@@ -13,7 +13,9 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
 
-use glam::Vec3;
+mod common;
+
+use common::pairs;
 use prism::brdf::conductor::ConductorFresnel;
 use prism::brdf::htsg::{Htsg, series};
 use prism::spectrum::Spectrum;
@@ -39,21 +41,6 @@ fn time<F: FnMut() -> usize>(reps: usize, mut f: F) -> (f64, usize) {
         terms = n / reps;
     }
     (median(runs), terms)
-}
-
-fn pairs(n: usize) -> Vec<(Vec3, Vec3)> {
-    let mut s = 0x9E37_79B9_7F4A_7C15u64;
-    let mut u = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut d = || {
-        let ct = u().max(1e-4);
-        let st = (1.0 - ct * ct).sqrt();
-        let p = 2.0 * std::f64::consts::PI * u();
-        Vec3::new((st * p.cos()) as f32, (st * p.sin()) as f32, ct as f32)
-    };
-    (0..n).map(|_| (d(), d())).collect()
 }
 
 fn main() {
