@@ -6,6 +6,7 @@ mod diff;
 mod fresnel;
 mod plan;
 mod render;
+mod report;
 mod xyz;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +31,8 @@ enum Command {
     Plan(plan::PlanArgs),
     /// Render a scene to an EXR or PNG image.
     Render(render::RenderArgs),
+    /// Reports: `prism report metals -o DIR` (metal highlights, model against model).
+    Report(report::ReportArgs),
     /// CIE XYZ, chromaticity, sRGB and CIELAB of spectra in a CSV or Mitsuba .spd file.
     Xyz(xyz::XyzArgs),
     /// BRDF models: list them, evaluate f_r, plot lobes.
@@ -44,6 +47,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Diff(a) => diff::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Render(a) => render::run(a),
+        Command::Report(a) => report::run(a),
         Command::Xyz(a) => xyz::run(a),
         Command::Fresnel(a) => fresnel::run(a),
         Command::Brdf(a) => brdf::run(a),

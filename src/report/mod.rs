@@ -2,6 +2,7 @@
 //! module without dependencies.
 
 pub mod convergence;
+pub mod metals;
 pub mod svg;
 
 use crate::colour::{Observer, srgb};
