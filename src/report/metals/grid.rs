@@ -124,6 +124,9 @@ pub struct Setup {
     pub threads: Option<usize>,
 }
 
+/// Wavelength step [nm] of the HTSG cells (`grid:10`).
+pub const HTSG_GRID_NM: u32 = 10;
+
 /// Index of refraction of the plastic's coating (polypropylene, Mitsuba's default).
 pub const PLASTIC_IOR: f64 = 1.49;
 
@@ -275,7 +278,14 @@ pub fn cell_scene(m: Material, col: Column, s: &Setup) -> Result<Scene, InputErr
         LightUnit::LuminousScale(100.0),
         Attenuation::InverseSquare,
     )?;
-    let spectral = if col.is_rgb() { SpectralMode::Rgb { point_samples: false } } else { SpectralMode::Auto };
+    let spectral = match col {
+        c if c.is_rgb() => SpectralMode::Rgb { point_samples: false },
+        // HTSG's directional-diffuse lobe has λ inside, so `auto` sums it on the 1 nm grid (471
+        // evaluations of the series per shading point); every 10 nm is 9× cheaper and within
+        // 0.013 mean ΔE00 (max 0.021) of `auto` on a gold cell (docs/report-metals.md)
+        Column::Htsg => SpectralMode::Grid { step: HTSG_GRID_NM },
+        _ => SpectralMode::Auto,
+    };
     let settings = RenderSettings { spp: s.spp, filter: Filter::Box, spectral, ..Default::default() };
     Ok(Scene {
         source: m.name.clone(),

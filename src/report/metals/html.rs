@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::grid::{Column, F0_MAX, PLASTIC_IOR};
+use super::grid::{Column, F0_MAX, HTSG_GRID_NM, PLASTIC_IOR};
 use super::{PEAK_Y, Summary, TRACK_ANGLES, cell_stem, mapping};
 use crate::report::svg::esc;
 
@@ -49,7 +49,7 @@ fn mapping_text(sm: &Summary) -> String {
     let a = sm.setup.alpha;
     let tau = mapping::htsg_tau_um(sm.setup.sigma0_um, a);
     format!(
-        "<p><b>Parameter mapping.</b> Microfacet roughness α = {a} (Beckmann, Smith height-correlated masking, Walter 2007 normalisation). Blinn-Phong (exactly normalised) exponent n = 2/α² − 2 = {:.3} (Walter et al. 2007, eq. 30); Phong (energy-normalised) exponent n/4 = {:.3}, since the angle between r and v is about twice that between h and n. HTSG: √2·σ0/τ = α with σ0 = {} µm, so τ = {tau:.4} µm. k_s (Phong, Blinn-Phong) and F0 (Schlick) = the linear sRGB of R0(λ) = |(η−1)/(η+1)|² under the light, per channel rgb(R0·L)/rgb(L), so that k ⊙ rgb(L) is the colour of R0 under L. The RGB columns render in three lanes (<code>rgb</code> mode); the others spectrally (<code>auto</code>, exact to grid:1). Plastic rows: a white specular of a dielectric of η = {PLASTIC_IOR} (F0 = {:.4}) over a diffuse base whose reflectance is the metal's R0(λ) (RGB columns: its linear sRGB); the spectral reference of a plastic row is Mitsuba's <code>roughplastic</code> (same α), HTSG there is its dielectric form with uniform diffuse albedo R0(λ).</p>\n",
+        "<p><b>Parameter mapping.</b> Microfacet roughness α = {a} (Beckmann, Smith height-correlated masking, Walter 2007 normalisation). Blinn-Phong (exactly normalised) exponent n = 2/α² − 2 = {:.3} (Walter et al. 2007, eq. 30); Phong (energy-normalised) exponent n/4 = {:.3}, since the angle between r and v is about twice that between h and n. HTSG: √2·σ0/τ = α with σ0 = {} µm, so τ = {tau:.4} µm. k_s (Phong, Blinn-Phong) and F0 (Schlick) = the linear sRGB of R0(λ) = |(η−1)/(η+1)|² under the light, per channel rgb(R0·L)/rgb(L), so that k ⊙ rgb(L) is the colour of R0 under L. The RGB columns render in three lanes (<code>rgb</code> mode); Cook-Torrance spectral and the plastic reference spectrally with <code>auto</code> (exact to grid:1); HTSG with <code>grid:{HTSG_GRID_NM}</code> (its lobe has λ inside: <code>auto</code> would sum 471 wavelengths; grid:10 is within 0.02 ΔE00 of it). Plastic rows: a white specular of a dielectric of η = {PLASTIC_IOR} (F0 = {:.4}) over a diffuse base whose reflectance is the metal's R0(λ) (RGB columns: its linear sRGB); the spectral reference of a plastic row is Mitsuba's <code>roughplastic</code> (same α), HTSG there is its dielectric form with uniform diffuse albedo R0(λ).</p>\n",
         mapping::blinn_phong_exponent(a),
         mapping::phong_exponent(a),
         sm.setup.sigma0_um,

@@ -239,7 +239,7 @@ fn write_convergence(
             convergence::Sweep::Spp(SpectralMode::Rgb { point_samples: false }),
         ],
         max_seconds: 1.0,
-        max_spp: 16,
+        max_spp: 8,
         fixed_spp: 4,
         ref_spp: 64,
         threads: opts.setup.threads,
