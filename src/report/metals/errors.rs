@@ -75,6 +75,9 @@ mod tests {
         assert!((s.mean - 10.5).abs() < 1e-12);
         assert_eq!(stats(&[None, None]), Stats::default());
         assert_eq!(stats(&[Some(3.0)]).p95, 3.0);
+        // 21 values: ⌈0.95·21⌉ = ⌈19.95⌉ = 20, the 20th smallest
+        let m: Vec<Option<f64>> = (1..=21).map(|i| Some(i as f64)).collect();
+        assert_eq!(stats(&m).p95, 20.0);
     }
 
     #[test]
