@@ -184,6 +184,7 @@ pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 pub fn did_you_mean(name: &str, candidates: &[&str]) -> String {
     match nearest(name, candidates.iter().copied()) {
         Some(c) => format!("did you mean `{c}`?"),
+        None if candidates.is_empty() => "none are defined".to_string(),
         None => format!("expected one of: {}", candidates.join(", ")),
     }
 }

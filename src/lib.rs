@@ -7,12 +7,14 @@
 //! * [`geometry`]: rays, transforms, shapes, meshes, the BVH and shadow queries (no spectra);
 //! * [`scene`]: the scene model and its readers; [`render`]: the direct-lighting renderer;
 //! * [`output`]: EXR and PNG writers (atomic); [`report`]: figures (a tiny SVG plotter);
-//! * [`error`]: input errors with file/line/column and their exit codes.
+//! * [`error`]: input errors with file/line/column and their exit codes; [`limits`]: bounded
+//!   reads of every input file (`docs/limits.md`).
 
 pub mod brdf;
 pub mod colour;
 pub mod error;
 pub mod geometry;
+pub mod limits;
 pub mod output;
 pub mod plan;
 pub mod render;

@@ -30,6 +30,9 @@ pub struct TriangleMesh {
     pub indices: Vec<[u32; 3]>,
     /// Triangles dropped by validation (see the module docs).
     pub degenerate_skipped: usize,
+    /// Of `degenerate_skipped`, those dropped for a zero or non-finite vertex normal (the rest
+    /// have no area or a non-finite vertex).
+    pub bad_normals_skipped: usize,
 }
 
 /// Unit normal of the triangle `(p0, p1, p2)` by its winding, computed in f64; `None` when the
@@ -82,7 +85,7 @@ impl TriangleMesh {
         }
         let normals = normals.map(|ns| ns.into_iter().map(|n| n.normalize_or_zero()).collect::<Vec<_>>());
         let mut indices = Vec::with_capacity(triangles.len());
-        let mut skipped = 0;
+        let (mut skipped, mut bad_normals) = (0, 0);
         for (f, tri) in triangles.into_iter().enumerate() {
             if let Some(&bad) = tri.iter().find(|&&i| i as usize >= nv) {
                 return Err(InputError::msg(format!(
@@ -92,13 +95,23 @@ impl TriangleMesh {
             let [a, b, c] = tri.map(|i| positions[i as usize]);
             let normals_ok =
                 normals.as_ref().is_none_or(|ns| tri.iter().all(|&i| good_normal(ns[i as usize])));
-            if face_normal(a, b, c).is_some() && normals_ok {
+            let area_ok = face_normal(a, b, c).is_some();
+            if area_ok && normals_ok {
                 indices.push(tri);
             } else {
                 skipped += 1;
+                bad_normals += usize::from(area_ok);
             }
         }
-        Ok(TriangleMesh { name, positions, normals, uvs, indices, degenerate_skipped: skipped })
+        Ok(TriangleMesh {
+            name,
+            positions,
+            normals,
+            uvs,
+            indices,
+            degenerate_skipped: skipped,
+            bad_normals_skipped: bad_normals,
+        })
     }
 
     /// Give a mesh without vertex normals smooth ones: each vertex normal is the sum of its
@@ -154,9 +167,10 @@ impl TriangleMesh {
                 t.swap(1, 2);
             }
         }
-        let before = self.degenerate_skipped;
+        let (before, before_normals) = (self.degenerate_skipped, self.bad_normals_skipped);
         let mut m = TriangleMesh::new(self.name, self.positions, self.normals, self.uvs, self.indices)?;
         m.degenerate_skipped += before;
+        m.bad_normals_skipped += before_normals;
         Ok(m)
     }
 
@@ -233,14 +247,14 @@ mod tests {
         p.push(Vec3::new(f32::NAN, 0.0, 0.0)); // 5
         let tris = vec![[0, 1, 2], [0, 1, 4], [0, 0, 3], [0, 5, 2], [0, 2, 3]];
         let m = TriangleMesh::new("d", p.clone(), None, None, tris.clone()).unwrap();
-        assert_eq!((m.triangle_count(), m.degenerate_skipped), (2, 3));
+        assert_eq!((m.triangle_count(), m.degenerate_skipped, m.bad_normals_skipped), (2, 3, 0));
         assert_eq!(m.indices, vec![[0, 1, 2], [0, 2, 3]]);
         // a zero or NaN vertex normal drops the triangles that use it
         let mut n = vec![Vec3::Z; 6];
         n[3] = Vec3::ZERO;
         n[1] = Vec3::new(0.0, f32::NAN, 1.0);
         let m = TriangleMesh::new("d", p, Some(n), None, vec![[0, 1, 2], [0, 2, 3], [0, 2, 4]]).unwrap();
-        assert_eq!((m.triangle_count(), m.degenerate_skipped), (1, 2));
+        assert_eq!((m.triangle_count(), m.degenerate_skipped, m.bad_normals_skipped), (1, 2, 2));
         // a tiny but real triangle is kept
         let s = 1e-18;
         let m =

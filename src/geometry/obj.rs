@@ -14,6 +14,7 @@ use crate::error::{InputError, Location};
 
 /// Parse OBJ text; `file` names it in messages.
 pub fn parse_obj(file: &str, text: &str) -> Result<TriangleMesh, InputError> {
+    check_references(file, text)?;
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let mut reader = std::io::BufReader::new(text.as_bytes());
     let (models, _materials) =
@@ -51,7 +52,7 @@ pub fn parse_obj(file: &str, text: &str) -> Result<TriangleMesh, InputError> {
 
 /// Read and parse an OBJ file.
 pub fn load_obj(path: &std::path::Path) -> crate::Result<TriangleMesh> {
-    let bytes = std::fs::read(path).map_err(|e| crate::Error::read(path, e))?;
+    let bytes = crate::limits::read_bytes(path).map_err(|e| e.into_error(path))?;
     let name = path.display().to_string();
     let text = String::from_utf8(bytes).map_err(|e| {
         InputError::new(
@@ -62,12 +63,81 @@ pub fn load_obj(path: &std::path::Path) -> crate::Result<TriangleMesh> {
     Ok(parse_obj(&name, &text)?)
 }
 
+/// Counts of `v`, `vt`, `vn` lines in the whole file.
+fn totals(text: &str) -> [usize; 3] {
+    let total = |key: &str| text.lines().filter(|l| l.split_ascii_whitespace().next() == Some(key)).count();
+    [total("v"), total("vt"), total("vn")]
+}
+
+/// The first reference of face `face` (its tokens `toks`) outside the file's `v`/`vt`/`vn`
+/// lists: 1-based up to the list's length, or negative relative to the entries read so far.
+/// Index 0 is never valid in OBJ.
+fn bad_reference(
+    at: &Location,
+    face: usize,
+    toks: &[&str],
+    totals: [usize; 3],
+    so_far: [usize; 3],
+) -> Option<InputError> {
+    for tok in toks {
+        for (k, part) in tok.split('/').enumerate() {
+            if part.is_empty() && k > 0 {
+                continue;
+            }
+            let (count, kind) =
+                [(totals[0], "vertex"), (totals[1], "texture coordinate"), (totals[2], "normal")][k.min(2)];
+            let Ok(idx) = part.parse::<i64>() else {
+                return Some(InputError::new(
+                    at.clone(),
+                    format!("face {face}: `{tok}` is not a vertex reference"),
+                ));
+            };
+            let ok =
+                if idx > 0 { idx as usize <= count } else { idx < 0 && so_far[k.min(2)] as i64 + idx >= 0 };
+            if !ok {
+                return Some(InputError::new(
+                    at.clone(),
+                    format!("face {face} refers to {kind} {idx}, out of range (the file has {count})"),
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// Check every face's `v/vt/vn` references before `tobj` reads the file (it accepts a `vn`
+/// or `vt` index of 0, or one into an empty list, and drops the attribute silently).
+fn check_references(file: &str, text: &str) -> Result<(), InputError> {
+    let totals = totals(text);
+    let (mut face, mut so_far) = (0, [0usize; 3]);
+    for (i, line) in text.lines().enumerate() {
+        let mut w = line.split_ascii_whitespace();
+        match w.next() {
+            Some("v") => so_far[0] += 1,
+            Some("vt") => so_far[1] += 1,
+            Some("vn") => so_far[2] += 1,
+            Some("f") => {
+                let toks: Vec<&str> = w.collect();
+                let at = Location::line(file, i + 1);
+                if toks.len() < 3 {
+                    return Err(InputError::new(at, format!("face {face} has fewer than 3 vertices")));
+                }
+                if let Some(e) = bad_reference(&at, face, &toks, totals, so_far) {
+                    return Err(e);
+                }
+                face += 1;
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// Turn a `tobj` error into one that names the line.
 fn locate(file: &str, text: &str, e: tobj::LoadError) -> InputError {
     use tobj::LoadError as E;
     let what = e.to_string();
-    let total = |key: &str| text.lines().filter(|l| l.split_ascii_whitespace().next() == Some(key)).count();
-    let (nv, nvt, nvn) = (total("v"), total("vt"), total("vn"));
+    let totals = totals(text);
     let mut face = 0;
     let mut so_far = [0usize; 3]; // v, vt, vn seen before this line (for relative indices)
     for (i, line) in text.lines().enumerate() {
@@ -99,34 +169,8 @@ fn locate(file: &str, text: &str, e: tobj::LoadError) -> InputError {
                 if toks.len() < 3 && matches!(e, E::FaceParseError | E::InvalidPolygon) {
                     return InputError::new(at, format!("face {face} has fewer than 3 vertices"));
                 }
-                for tok in toks {
-                    for (k, part) in tok.split('/').enumerate() {
-                        if part.is_empty() && k > 0 {
-                            continue;
-                        }
-                        let (count, kind) =
-                            [(nv, "vertex"), (nvt, "texture coordinate"), (nvn, "normal")][k.min(2)];
-                        let Ok(idx) = part.parse::<i64>() else {
-                            return InputError::new(
-                                at,
-                                format!("face {face}: `{tok}` is not a vertex reference"),
-                            );
-                        };
-                        // 1-based, or negative: relative to the end of the list so far
-                        let ok = if idx > 0 {
-                            idx as usize <= count
-                        } else {
-                            idx < 0 && so_far[k.min(2)] as i64 + idx >= 0
-                        };
-                        if !ok {
-                            return InputError::new(
-                                at,
-                                format!(
-                                    "face {face} refers to {kind} {idx}, out of range (the file has {count})"
-                                ),
-                            );
-                        }
-                    }
+                if let Some(err) = bad_reference(&at, face, &toks, totals, so_far) {
+                    return err;
                 }
                 face += 1;
             }
@@ -161,5 +205,19 @@ mod tests {
         assert!(e.message.contains("face 1 refers to vertex 7"), "{e}");
         let e = parse_obj("b.obj", "v 0 0 0\nv 1 zero 0\n").unwrap_err();
         assert_eq!(e.location, Location::line("b.obj", 2), "{e}");
+    }
+
+    #[test]
+    fn normal_and_uv_references_out_of_range_are_errors() {
+        let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n";
+        for (face, what) in [
+            ("f 1//1 2//1 3//1", "refers to normal 1, out of range (the file has 0)"),
+            ("f 1//0 2//0 3//0", "refers to normal 0"),
+            ("f 1/0 2/1 3/1", "refers to texture coordinate 0"),
+        ] {
+            let e = parse_obj("c.obj", &format!("{tri}{face}\n")).unwrap_err();
+            assert_eq!(e.location, Location::line("c.obj", 5), "{e}");
+            assert!(e.message.contains(what), "{face}: {e}");
+        }
     }
 }

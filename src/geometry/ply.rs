@@ -412,6 +412,6 @@ fn read_body(file: &str, elements: &[Element], src: &mut dyn Body) -> Result<Tri
 
 /// Read and parse a PLY file.
 pub fn load_ply(path: &std::path::Path) -> crate::Result<TriangleMesh> {
-    let bytes = std::fs::read(path).map_err(|e| crate::Error::read(path, e))?;
+    let bytes = crate::limits::read_bytes(path).map_err(|e| e.into_error(path))?;
     Ok(parse_ply(&path.display().to_string(), &bytes)?)
 }

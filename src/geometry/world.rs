@@ -46,6 +46,8 @@ pub struct WorldStats {
     pub triangles: usize,
     /// Mesh triangles skipped at load: zero area, a non-finite vertex, a NaN or zero normal.
     pub degenerate_primitives_skipped: usize,
+    /// Of those, the triangles dropped for a zero or NaN vertex normal.
+    pub bad_normal_primitives_skipped: usize,
 }
 
 /// All objects of a scene. Object `i` is `shapes[i]` as given to [`World::new`].
@@ -68,6 +70,7 @@ impl World {
                 Shape::Analytic(a) => analytic.push((i as u32, *a)),
                 Shape::Mesh(m) => {
                     stats.degenerate_primitives_skipped += m.degenerate_skipped;
+                    stats.bad_normal_primitives_skipped += m.bad_normals_skipped;
                     if !m.indices.is_empty() {
                         meshes.push((i as u32, m));
                     }

@@ -4,10 +4,12 @@
 //! or interrupted write never leaves a partial output.
 
 pub mod exr_out;
+pub mod paths;
 pub mod png_out;
 pub mod read;
+pub mod temp;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::error::{Error, InputError};
 
@@ -87,13 +89,11 @@ pub fn write(img: &LinearImage, path: &Path, opts: &WriteOptions) -> Result<Writ
     })
 }
 
-/// Run `f` on a temporary path beside `path`, then rename it into place. The temporary file
-/// is removed if `f` fails.
+/// Run `f` on a temporary path beside `path` (an unpredictable name created exclusively,
+/// [`temp::TempFile`]), fsync it and rename it into place. The temporary file is removed if
+/// `f` fails, and on SIGINT/SIGTERM once [`temp::install_signal_cleanup`] ran.
 pub fn atomic_write<T>(path: &Path, f: impl FnOnce(&Path) -> Result<T, Error>) -> Result<T, Error> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let dir = paths::parent_dir(path);
     if !dir.is_dir() {
         return Err(Error::Input(InputError::msg(format!(
             "output directory `{}` does not exist",
@@ -102,19 +102,18 @@ pub fn atomic_write<T>(path: &Path, f: impl FnOnce(&Path) -> Result<T, Error>) -
     }
     let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_else(|| "out".into());
     let ext = path.extension().map(|e| e.to_string_lossy().to_string()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.prism-tmp-{}.{ext}", std::process::id()));
-    match f(&tmp) {
-        Ok(v) => {
-            std::fs::rename(&tmp, path).map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                Error::write(path, e)
-            })?;
-            Ok(v)
-        }
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
+    let tmp = temp::TempFile::create(&dir, &name, &ext).map_err(|e| Error::write(path, e))?;
+    hold_for_tests();
+    let v = f(tmp.path())?;
+    tmp.persist(path).map_err(|e| Error::write(path, e))?;
+    Ok(v)
+}
+
+/// `PRISM_TEST_HOLD_TEMP_MS=N`: wait N ms with the temporary file created (at most 10 s), so
+/// a test can signal the process mid-write and see the file removed (tests/cli_limits.rs).
+fn hold_for_tests() {
+    if let Some(ms) = std::env::var("PRISM_TEST_HOLD_TEMP_MS").ok().and_then(|v| v.parse::<u64>().ok()) {
+        std::thread::sleep(std::time::Duration::from_millis(ms.min(10_000)));
     }
 }
 

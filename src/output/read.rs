@@ -12,6 +12,7 @@ pub fn read_linear(path: &Path) -> Result<LinearImage, Error> {
     if !path.exists() {
         return Err(Error::Input(InputError::new(Location::path(path), "no such file")));
     }
+    crate::limits::check_input(path)?;
     match super::Format::from_path(path)? {
         super::Format::Exr => super::exr_out::read(path),
         super::Format::Png => {

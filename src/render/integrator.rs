@@ -237,9 +237,14 @@ impl<'a> Context<'a> {
         counters.camera_rays += 1;
         let (hit, wo) = match self.visible_hit(&ray) {
             None => return SampleValue { film, xyz: DVec3::ZERO, coverage: 0.0 },
-            Some(Err(())) => return SampleValue { film, xyz: DVec3::ZERO, coverage: 1.0 },
+            Some(Err(())) => {
+                counters.camera_hits += 1;
+                counters.back_facing_hits += 1;
+                return SampleValue { film, xyz: DVec3::ZERO, coverage: 1.0 };
+            }
             Some(Ok(h)) => h,
         };
+        counters.camera_hits += 1;
         let object = hit.object as usize;
         let sc = self.scene;
         let material = sc.objects[object].material;

@@ -14,6 +14,7 @@ pub mod sampler;
 pub mod shading;
 pub mod spectral;
 pub mod stats;
+pub mod warnings;
 pub mod world;
 
 use std::time::Instant;
@@ -51,12 +52,24 @@ pub struct RenderOutput {
     pub stats: Stats,
 }
 
-/// Bytes a render of `w × h` pixels holds at its peak (film + output image), for the memory
-/// check. The estimate is printed when a render is refused.
+/// Bytes per pixel a render holds at its peak: the larger of
+/// * during the render: the film (XYZ f64 × 3 + coverage f64 = 32 B) and the finished tiles
+///   waiting to be put on it (32 B) = 64 B;
+/// * while writing an EXR with `--xyz --alpha`: the film (32 B), the output image (RGB, XYZ
+///   and alpha f32 = 28 B) and the writer's per-channel planes (7 × f32 = 28 B) = 88 B.
+///
+/// Measured peak RSS (`/usr/bin/time -f %M`, 1000² and 2000² px, the slope between them):
+/// 88.1 B/px for `.exr --xyz --alpha`, 64.3 B/px for a plain `.exr` or `.png`.
+pub const PEAK_BYTES_PER_PIXEL: u64 = 88;
+
+/// Bytes the process holds besides the image buffers (binary, tables, BVH of a small scene):
+/// the measured intercept is about 14 MiB.
+pub const BASE_BYTES: u64 = 16 << 20;
+
+/// Bytes a render of `w × h` pixels holds at its peak, for the memory check (see
+/// [`PEAK_BYTES_PER_PIXEL`]). The estimate is printed when a render is refused.
 pub fn memory_estimate(width: u32, height: u32) -> u64 {
-    // film: XYZ f64 ×3 + alpha f64; output: RGB f32 ×3 + alpha f32 + XYZ f32 ×3; PNG bytes ×4
-    let per_pixel = 32 + 28 + 8;
-    width as u64 * height as u64 * per_pixel
+    BASE_BYTES + width as u64 * height as u64 * PEAK_BYTES_PER_PIXEL
 }
 
 /// Memory the system can give us (Linux `MemAvailable`; 8 GiB if unknown).
@@ -107,6 +120,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderOutput, Error
     stats.bvh_built = world.stats().bvh_built;
     stats.skipped.bvh = u64::from(!world.stats().bvh_built);
     stats.degenerate_primitives_skipped = world.stats().degenerate_primitives_skipped as u64;
+    stats.bad_normal_primitives_skipped = world.stats().bad_normal_primitives_skipped as u64;
     let t_world = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -157,6 +171,8 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderOutput, Error
     stats.skipped.ambient = counters.skipped_ambient;
     stats.skipped.htsg_spike = counters.skipped_spikes;
     stats.shading = counters.shading;
+    stats.camera_hits = counters.camera_hits;
+    stats.back_facing_hits = counters.back_facing_hits;
     if film.xyz.iter().any(|p| !p.is_finite()) {
         return Err(Error::Internal("the render produced a non-finite pixel".into()));
     }

@@ -68,6 +68,12 @@ pub struct Stats {
     pub threads: usize,
     /// Segments used to tessellate analytic spheres for flat/Gouraud shading (0 if none).
     pub sphere_tessellation_segments: u32,
+    /// Of `degenerate_primitives_skipped`, triangles dropped for a zero or NaN vertex normal.
+    pub bad_normal_primitives_skipped: u64,
+    /// Camera samples that hit a surface (either side).
+    pub camera_hits: u64,
+    /// Of `camera_hits`, samples that saw the back of a one-sided surface (rendered black).
+    pub back_facing_hits: u64,
 }
 
 /// Counters one worker accumulates (merged with `+=`).
@@ -78,6 +84,10 @@ pub struct Counters {
     pub skipped_shadow_rays: u64,
     pub skipped_ambient: u64,
     pub skipped_spikes: u64,
+    /// Camera samples that hit a surface.
+    pub camera_hits: u64,
+    /// Camera samples that hit the back of a one-sided surface.
+    pub back_facing_hits: u64,
     pub shading: Shading,
 }
 
@@ -88,6 +98,8 @@ impl std::ops::AddAssign for Counters {
         self.skipped_shadow_rays += o.skipped_shadow_rays;
         self.skipped_ambient += o.skipped_ambient;
         self.skipped_spikes += o.skipped_spikes;
+        self.camera_hits += o.camera_hits;
+        self.back_facing_hits += o.back_facing_hits;
         self.shading.specular_spikes += o.shading.specular_spikes;
         self.shading.brdf_evaluations += o.shading.brdf_evaluations;
         self.shading.per_wavelength_evaluations += o.shading.per_wavelength_evaluations;

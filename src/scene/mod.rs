@@ -304,6 +304,9 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Spectral tables parsed while loading, by id (conventions §6 `tables_loaded`).
     pub tables_loaded: Vec<String>,
+    /// What the reader noticed that may surprise (a spectrum file covering part of 360–830
+    /// nm); the CLI prints each as a `warning:` line. See also `render::warnings`.
+    pub warnings: Vec<String>,
 }
 
 /// Load a scene file, choosing the reader by extension (`.toml`).

@@ -46,11 +46,18 @@ pub struct SpectrumContext {
     pub loaded: Vec<String>,
     /// The scene's metals, parsed on first use.
     pub metals: crate::spectrum::metals::Library,
+    /// Warnings for the CLI (a spectrum file that covers only part of 360–830 nm).
+    pub warnings: Vec<String>,
 }
 
 impl SpectrumContext {
     pub fn new(base_dir: impl Into<PathBuf>) -> Self {
-        SpectrumContext { base_dir: base_dir.into(), loaded: Vec::new(), metals: Default::default() }
+        SpectrumContext {
+            base_dir: base_dir.into(),
+            loaded: Vec::new(),
+            metals: Default::default(),
+            warnings: Vec::new(),
+        }
     }
 
     /// Every table parsed so far: spectra, then metals.
@@ -106,13 +113,20 @@ impl SpectrumContext {
     pub fn load_file(&mut self, file: &str, column: Option<&str>) -> Result<Spectrum, InputError> {
         let path = resolve(&self.base_dir, file);
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(&path)
+        let text = crate::limits::read_text(&path)
             .map_err(|e| InputError::msg(format!("cannot read spectrum file `{name}`: {e}")))?;
         let table = if name.to_ascii_lowercase().ends_with(".spd") {
             parse_spd(&name, &text)?
         } else {
             parse_csv(&name, &text)?
         };
+        if let Some(w) = crate::spectrum::table::visible_coverage(&name, &table.lambda).map_err(|mut e| {
+            // located by the caller at the scene's field; the message names the file
+            e.message = format!("spectrum file `{name}`: {}", e.message);
+            e
+        })? {
+            self.warnings.push(w);
+        }
         let j = match column {
             Some(c) => table.names.iter().position(|n| n == c).ok_or_else(|| {
                 InputError::msg(format!("`{name}` has no column `{c}`"))
@@ -154,6 +168,10 @@ pub fn parse_pairs_str(s: &str) -> Result<Spectrum, InputError> {
                 .ok_or_else(|| InputError::msg(format!("`{x}` in `{item}` is not a finite number")))
         };
         pairs.push((num(l)?, num(v)?));
+    }
+    let lambda: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+    if lambda.windows(2).all(|w| w[0] < w[1]) {
+        crate::spectrum::table::visible_coverage("inline spectrum", &lambda)?;
     }
     pairs_to_spectrum(&pairs, OutOfRange::Clamp)
 }

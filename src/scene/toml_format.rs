@@ -124,13 +124,17 @@ pub(super) struct SceneToml {
     pub objects: Vec<Spanned<ObjectToml>>,
 }
 
-/// Byte offset → 1-based (line, column) in `text`.
+/// Byte offset → 1-based (line, column) in `text`; the column counts characters, not bytes
+/// (`material = "ΔΔΔΔ" x`: the `x` is at column 19, though 23 bytes in).
 pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
     let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
-    let col = before.rfind('\n').map_or(offset, |nl| offset - nl - 1) + 1;
-    (line, col)
+    let start = before.rfind('\n').map_or(0, |nl| nl + 1);
+    (line, before[start..].chars().count() + 1)
 }
 
 /// Rewrite serde's "unknown field `x`, expected one of `a`, `b`" into a one-line message with
@@ -151,7 +155,7 @@ fn rewrite_serde_message(msg: &str) -> (String, Option<String>) {
 
 /// Load a TOML scene from a file.
 pub fn load(path: &Path) -> Result<Scene, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
+    let text = crate::limits::read_input(path)?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     parse(&path.display().to_string(), &text, &base).map_err(Error::Input)
 }
@@ -180,4 +184,18 @@ pub fn parse(file: &str, text: &str, base_dir: &Path) -> Result<Scene, InputErro
 pub(super) fn loc(file: &str, text: &str, span: Range<usize>) -> Location {
     let (l, c) = line_col(text, span.start);
     Location::at(file, l, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::line_col;
+
+    #[test]
+    fn columns_count_characters() {
+        let t = "a = 1\nmaterial = \"ΔΔΔΔ\" x\n";
+        let x = t.rfind('x').unwrap();
+        assert_eq!(line_col(t, x), (2, 19));
+        assert_eq!(line_col(t, 0), (1, 1));
+        assert_eq!(line_col(t, t.len()), (3, 1));
+    }
 }

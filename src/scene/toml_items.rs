@@ -94,6 +94,7 @@ pub(super) fn build_scene(at: &At, doc: SceneToml, ctx: &mut SpectrumContext) ->
         materials,
         objects,
         tables_loaded: ctx.tables_loaded(),
+        warnings: std::mem::take(&mut ctx.warnings),
     })
 }
 

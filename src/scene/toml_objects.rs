@@ -179,7 +179,12 @@ pub(super) fn object(at: &At, o: &ObjectToml, materials: &[&str]) -> Result<Obje
                 Some(n) => super::MeshNormals::parse(n.get_ref()).map_err(at.locate(n.span()))?,
                 None => super::MeshNormals::File,
             };
-            ShapeDesc::MeshFile { path: super::spectrum_spec::resolve(base, f.get_ref()), normals }
+            let path = super::spectrum_spec::resolve(base, f.get_ref());
+            if !path.exists() {
+                // said here, with the scene's line, rather than when the renderer loads meshes
+                return at.err(f.span(), format!("mesh file `{}` not found", path.display()));
+            }
+            ShapeDesc::MeshFile { path, normals }
         }
     };
     let mut m = DMat4::IDENTITY;

@@ -294,7 +294,7 @@ impl Library {
         if let Some(m) = self.cached(&key) {
             return Ok(m);
         }
-        let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
+        let text = crate::limits::read_input(path)?;
         let m = from_csv_text(&key, &key, &text)?;
         Ok(self.insert(key.clone(), vec![key], Arc::new(m)))
     }
@@ -306,8 +306,8 @@ impl Library {
         if let Some(m) = self.cached(&key) {
             return Ok(m);
         }
-        let te = std::fs::read_to_string(eta).map_err(|e| Error::read(eta, e))?;
-        let tk = std::fs::read_to_string(k).map_err(|e| Error::read(k, e))?;
+        let te = crate::limits::read_input(eta)?;
+        let tk = crate::limits::read_input(k)?;
         let m = from_spd_texts(&key, &ke, &te, &kk, &tk)?;
         Ok(self.insert(key, vec![ke, kk], Arc::new(m)))
     }

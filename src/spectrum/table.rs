@@ -22,6 +22,31 @@ impl Table {
     }
 }
 
+/// The wavelength range prism integrates over (conventions §1), in nm.
+pub const VISIBLE_NM: (f64, f64) = (360.0, 830.0);
+
+/// How tabulated wavelengths `lambda` (increasing) of `name` cover 360–830 nm: an error (with
+/// no location: the caller knows it) when
+/// they miss it entirely (held-constant end values would stand in for the whole visible range,
+/// e.g. an infrared table reading as white), a warning naming `name` when they cover only part
+/// of it.
+pub fn visible_coverage(name: &str, lambda: &[f64]) -> Result<Option<String>, InputError> {
+    let (Some(&lo), Some(&hi)) = (lambda.first(), lambda.last()) else { return Ok(None) };
+    let (vlo, vhi) = VISIBLE_NM;
+    if hi < vlo || lo > vhi {
+        return Err(InputError::msg(format!(
+            "the spectrum covers {lo}–{hi} nm, outside the visible {vlo}–{vhi} nm"
+        ))
+        .with_hint("prism integrates over 360–830 nm; give values there"));
+    }
+    if lo > vlo || hi < vhi {
+        return Ok(Some(format!(
+            "{name}: the spectrum covers {lo}–{hi} nm, not all of {vlo}–{vhi} nm: its end values are held constant outside"
+        )));
+    }
+    Ok(None)
+}
+
 fn err(file: &str, line: usize, col: usize, msg: impl Into<String>) -> InputError {
     InputError::new(Location::at(file, line, col), msg)
 }
@@ -55,8 +80,13 @@ pub fn parse_csv(file: &str, text: &str) -> Result<Table, InputError> {
                     .with_hint("CSV spectra start with a header line `wavelength_nm,<name>,...`"));
                 }
                 if cells.len() < 2 {
-                    return Err(err(file, lineno, line.len() + 1, "the header names no spectrum column")
-                        .with_hint("add a column after `wavelength_nm`"));
+                    return Err(err(
+                        file,
+                        lineno,
+                        line.chars().count() + 1,
+                        "the header names no spectrum column",
+                    )
+                    .with_hint("add a column after `wavelength_nm`"));
                 }
                 let mut names = Vec::new();
                 for (col, name) in &cells[1..] {
@@ -187,17 +217,22 @@ fn parse_cell(file: &str, line: usize, (col, s): (usize, &str)) -> Result<f64, I
     }
 }
 
-/// Split on `sep`, returning each cell with its 1-based starting column.
+/// 1-based column, in characters, of byte offset `at` of `line`.
+fn char_col(line: &str, at: usize) -> usize {
+    line[..at].chars().count() + 1
+}
+
+/// Split on `sep`, returning each cell with its 1-based starting column (in characters).
 fn split_cells(line: &str, sep: char) -> Vec<(usize, &str)> {
     let mut out = Vec::new();
     let mut start = 0;
     for (i, c) in line.char_indices() {
         if c == sep {
-            out.push((start + 1, &line[start..i]));
+            out.push((char_col(line, start), &line[start..i]));
             start = i + c.len_utf8();
         }
     }
-    out.push((start + 1, &line[start..]));
+    out.push((char_col(line, start), &line[start..]));
     out
 }
 
@@ -208,7 +243,7 @@ fn split_ws(line: &str) -> Vec<(usize, &str)> {
         let sep = c.is_whitespace() || c == ',';
         match (sep, start) {
             (true, Some(s)) => {
-                out.push((s + 1, &line[s..i]));
+                out.push((char_col(line, s), &line[s..i]));
                 start = None;
             }
             (false, None) => start = Some(i),
@@ -216,7 +251,7 @@ fn split_ws(line: &str) -> Vec<(usize, &str)> {
         }
     }
     if let Some(s) = start {
-        out.push((s + 1, &line[s..]));
+        out.push((char_col(line, s), &line[s..]));
     }
     out
 }

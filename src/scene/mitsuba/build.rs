@@ -88,6 +88,7 @@ pub fn build(doc: &Doc, source: &str) -> Result<(Scene, Notes), InputError> {
             materials: mats.list,
             objects,
             tables_loaded: tables,
+            warnings: Vec::new(),
         },
         notes,
     ))

@@ -138,7 +138,7 @@ pub fn shape(
 /// Whether a mesh file stores per-vertex normals: an OBJ with `vn` lines, a PLY whose vertex
 /// element has `nx`. (Unreadable files are left to the mesh loader to report.)
 fn has_vertex_normals(path: &std::path::Path) -> bool {
-    let Ok(bytes) = std::fs::read(path) else { return true };
+    let Ok(bytes) = crate::limits::read_bytes(path) else { return true };
     let is_ply = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ply"));
     if is_ply {
         let end = bytes.windows(10).position(|w| w == b"end_header").unwrap_or(bytes.len());

@@ -342,7 +342,7 @@ fn check_pairs(pairs: &[(f64, f64)], loc: &Loc) -> Result<(), InputError> {
 /// A Mitsuba `.spd` file (`λ value` per line, `#` comments).
 pub(super) fn spd_file(path: &Path, loc: &Loc) -> Result<SpectrumText, InputError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::limits::read_text(path)
         .map_err(|e| loc.err(format!("cannot read spectrum file `{name}`: {e}")))?;
     let t = crate::spectrum::table::parse_spd(&name, &text)?;
     let pairs: Vec<(f64, f64)> = t.lambda.iter().copied().zip(t.columns[0].iter().copied()).collect();

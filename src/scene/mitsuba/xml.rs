@@ -150,7 +150,7 @@ const MAX_INCLUDE_DEPTH: usize = 15;
 
 /// Parse the scene file `path` with the `-D` parameters `defines`.
 pub fn parse_file(path: &Path, defines: &[(String, String)]) -> Result<Doc, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
+    let text = crate::limits::read_input(path)?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     parse(&path.display().to_string(), &text, &base, defines).map_err(Error::Input)
 }
@@ -166,7 +166,10 @@ pub fn parse(file: &str, text: &str, base: &Path, defines: &[(String, String)]) 
         }
         params.insert(k, v, true);
     }
+    let mut budget = crate::limits::IncludeBudget::new()?;
+    budget.take(text.len()).map_err(|m| InputError::msg(m).in_file(file))?;
     let mut p = Parser {
+        budget,
         params,
         doc: Doc { nodes: Vec::new(), ids: HashMap::new(), search: Vec::new(), base: base.into() },
     };
@@ -182,6 +185,8 @@ pub fn parse(file: &str, text: &str, base: &Path, defines: &[(String, String)]) 
 }
 
 struct Parser {
+    /// Files and bytes the include graph has read (`docs/limits.md`).
+    budget: crate::limits::IncludeBudget,
     params: Params,
     doc: Doc,
 }
@@ -453,9 +458,10 @@ impl Parser {
                 a.only(&["filename", "name"])?;
                 let f = a.req("filename")?;
                 let p = self.doc.resolve(ctx.dir, f);
-                let text = std::fs::read_to_string(&p).map_err(|e| {
+                let text = crate::limits::read_text(&p).map_err(|e| {
                     a.at("filename").err(format!("cannot read included file `{}`: {e}", p.display()))
                 })?;
+                self.budget.take(text.len()).map_err(|m| a.at("filename").err(m))?;
                 let dir = p.parent().map(Path::to_path_buf).unwrap_or_default();
                 return self.file(
                     &p.display().to_string(),
