@@ -51,7 +51,10 @@ fn json_matches_colour_science_fixtures() {
                 }
                 let out = prism(&args);
                 assert_eq!(out.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-                assert!(out.stderr.is_empty());
+                // only warnings (a spectrum brighter than the white, one that covers part of
+                // 360–830 nm; docs/limits.md), never an error
+                let err = String::from_utf8_lossy(&out.stderr);
+                assert!(err.lines().all(|l| l.starts_with("warning: ")), "{err}");
                 let rows: Value = serde_json::from_slice(&out.stdout).unwrap();
                 runs += 1;
                 for row in rows.as_array().unwrap() {

@@ -344,6 +344,7 @@ fn plot(a: PlotArgs) -> Result<(), Error> {
                 .with_hint("name the output *.svg (convert it with rsvg-convert or a browser)"),
         ));
     }
+    prism::output::paths::check_file("-o", &a.output)?;
     let (info, b) = build(&a.model)?;
     // light from the left (φ = 180°), the mirror direction at +θ_i on the right
     let wi = direction_deg(a.theta_i, 180.0);

@@ -72,6 +72,9 @@ fn check(a: &ConvergenceArgs) -> Result<Vec<Sweep>, Error> {
     if a.output.exists() && !a.output.is_dir() {
         return Err(bad("--output", format!("`{}` exists and is not a directory", a.output.display())));
     }
+    // the folder (or, when it is still to be created, its parent) must accept files
+    let dir = if a.output.is_dir() { a.output.clone() } else { prism::output::paths::parent_dir(&a.output) };
+    prism::output::paths::check_dir("--output", &a.output, &dir)?;
     let sweeps = a
         .modes
         .split(',')
@@ -92,7 +95,15 @@ fn write_text(path: &Path, text: &str) -> Result<(), Error> {
 pub fn run(a: ConvergenceArgs) -> Result<(), Error> {
     let sweeps = check(&a)?;
     let (mut sc, notes) = scene::mitsuba::load_any(&a.scene, &a.define)?;
+    let mut inputs = super::inputs_of(&a.scene, &sc);
+    inputs.extend(a.reference.clone());
+    let outputs: Vec<(&str, PathBuf)> = ["error_vs_time.csv", "error_vs_time.svg", "index.html"]
+        .into_iter()
+        .map(|n| ("--output", prism::output::paths::canonical(&a.output.join(n))))
+        .collect();
+    prism::output::paths::check_distinct(&outputs, &inputs)?;
     notes.iter().for_each(|n| eprintln!("note: {n}"));
+    prism::render::warnings::before(&sc).iter().for_each(|w| eprintln!("warning: {w}"));
     super::resize(&mut sc, a.width, a.height, 1 << 14)?;
     if sc.settings.filter != scene::Filter::Box {
         eprintln!("note: every render uses the box filter (the pixel-integrated reference is box-filtered)");
@@ -108,7 +119,7 @@ pub fn run(a: ConvergenceArgs) -> Result<(), Error> {
         max_spp: a.max_spp,
         fixed_spp: a.fixed_spp,
         ref_spp: a.ref_spp,
-        threads: a.threads,
+        threads: super::threads(a.threads),
         reference,
     };
     let mut step = 0usize;

@@ -56,6 +56,7 @@ pub fn main() -> i32 {
         Ok(c) => c,
         Err(e) => return usage_error(e),
     };
+    prism::output::temp::install_signal_cleanup();
     // A panic is a bug; report it as an internal failure (exit 1), never exit 101.
     std::panic::set_hook(Box::new(|info| {
         let msg = info
@@ -103,7 +104,26 @@ fn usage_error(e: clap::Error) -> i32 {
     }
 }
 
-/// Print to stdout, ignoring a closed pipe (`prism ... | head`).
+/// `--threads`, capped at a multiple of the cores (`prism::limits::cap_threads`) with a note.
+pub(crate) fn threads(requested: Option<usize>) -> Option<usize> {
+    let (t, note) = prism::limits::cap_threads(requested);
+    if let Some(n) = note {
+        eprintln!("note: {n}");
+    }
+    t
+}
+
+/// Every file a run reads: the scene, what its reader read (includes, spectra) and its meshes.
+pub(crate) fn inputs_of(scene_path: &std::path::Path, sc: &prism::scene::Scene) -> Vec<std::path::PathBuf> {
+    let mut v = vec![scene_path.to_path_buf()];
+    v.extend(prism::limits::inputs_read());
+    v.extend(sc.objects.iter().filter_map(|o| match &o.shape {
+        prism::scene::ShapeDesc::MeshFile { path, .. } => Some(path.clone()),
+        _ => None,
+    }));
+    v
+}
+
 /// `--width` / `--height`: set the image size; one of them alone keeps the scene's aspect
 /// ratio. Each side must be in 1..=`max_side`.
 pub(crate) fn resize(
@@ -132,6 +152,7 @@ pub(crate) fn resize(
     Ok(())
 }
 
+/// Print to stdout, ignoring a closed pipe (`prism ... | head`).
 pub fn out(text: &str) {
     use std::io::Write;
     let mut o = std::io::stdout().lock();

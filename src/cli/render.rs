@@ -72,6 +72,17 @@ fn bad(flag: &str, msg: String) -> Error {
     Error::Input(InputError::msg(msg).in_file(flag))
 }
 
+/// `-o` and `--stats`, checked before any work: folders, not a folder, distinct from each other
+/// and from the scene (the scene's other inputs are compared once it is read).
+fn check_outputs(a: &RenderArgs) -> Result<Vec<(&'static str, PathBuf)>, Error> {
+    let mut outputs = vec![("--output", output::paths::check_file("--output", &a.output)?)];
+    if let Some(p) = &a.stats {
+        outputs.push(("--stats", output::paths::check_file("--stats", p)?));
+    }
+    output::paths::check_distinct(&outputs, std::slice::from_ref(&a.scene))?;
+    Ok(outputs)
+}
+
 pub fn run(a: RenderArgs) -> Result<(), Error> {
     let format = Format::from_path(&a.output).map_err(|e| Error::Input(e.in_file("--output")))?;
     if !a.exposure.is_finite() {
@@ -83,9 +94,15 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     if a.png16 && format != Format::Png {
         return Err(bad("--png16", "--png16 applies to .png outputs".into()));
     }
+    let outputs = check_outputs(&a)?;
+    if a.exposure != 0.0 && format == Format::Exr {
+        eprintln!("warning: --exposure applies to PNG output only: the EXR is written linear, unscaled");
+    }
     let t = Instant::now();
     let (mut sc, notes) = scene::mitsuba::load_any(&a.scene, &a.define)?;
+    output::paths::check_distinct(&outputs, &super::inputs_of(&a.scene, &sc))?;
     notes.iter().filter(|_| !a.quiet).for_each(|n| eprintln!("note: {n}"));
+    prism::render::warnings::before(&sc).iter().for_each(|w| eprintln!("warning: {w}"));
     if !a.quiet {
         for m in &sc.materials {
             let Some(d) = prism::plan::delta_plan(&sc, m.brdf.as_ref()) else { continue };
@@ -138,11 +155,13 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
             b.set_position(done as u64);
         }
     };
-    let opts = RenderOptions { threads: a.threads, tile: a.tile, progress: Some(&progress) };
+    let threads = super::threads(a.threads);
+    let opts = RenderOptions { threads, tile: a.tile, progress: Some(&progress) };
     let mut out = render::render(&sc, &opts)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    prism::render::warnings::after(&sc, &out.stats).iter().for_each(|w| eprintln!("warning: {w}"));
     out.stats.seconds.load = load_s;
 
     let t = Instant::now();

@@ -41,13 +41,18 @@ pub struct XyzArgs {
 
 /// Read a spectrum file into named spectra (clamped outside their range).
 pub fn read_spectra(path: &Path) -> Result<Vec<(String, Spectrum)>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
+    let text = prism::limits::read_input(path)?;
     let name = path.display().to_string();
     let table: Table = if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("spd")) {
         parse_spd(&name, &text)?
     } else {
         parse_csv(&name, &text)?
     };
+    if let Some(w) =
+        prism::spectrum::table::visible_coverage(&name, &table.lambda).map_err(|e| e.in_file(&name))?
+    {
+        eprintln!("warning: {w}");
+    }
     let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
     let mut out = Vec::new();
     for (j, col) in table.names.iter().enumerate() {
@@ -110,7 +115,18 @@ pub fn run(a: XyzArgs) -> Result<(), Error> {
         }
         let lin = srgb::xyz_to_linear_srgb(xyz / 100.0);
         let enc = srgb::encode_rgb(lin);
+        // CIELAB is relative to a white of Y = 100; for an emissive spectrum brighter than
+        // that, L* > 100 is the formula's extrapolation (colour-science computes the same), and
+        // a large one usually means an un-normalised spectrum: said on stderr
         let lab = colour::xyz_to_lab(xyz / 100.0, white);
+        if illuminant.is_none() && xyz.y > 100.0 * (1.0 + 1e-9) {
+            eprintln!(
+                "warning: {}: spectrum `{name}` has Y = {:.6} > 100, so L* = {:.3} > 100 is extrapolated past the white (emissive XYZ is absolute: equal energy of 1 gives Y = 100; scale the spectrum for Y ≤ 100)",
+                a.file.display(),
+                xyz.y,
+                lab.x
+            );
+        }
         rows.push((name.clone(), xyz, colour::xyz_to_xy(xyz), lin, enc, lab));
     }
     if a.json {
