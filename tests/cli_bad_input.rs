@@ -40,6 +40,9 @@ fn mesh_scene(dir: &Path, mesh: &Path) -> PathBuf {
 
 /// Run one case; returns a description of what went wrong, if anything.
 fn run_case(rel: &Path, dir: &Path) -> Option<String> {
+    // each case starts from an empty folder, so one case's leftovers do not fail the next
+    let _ = std::fs::remove_dir_all(dir);
+    std::fs::create_dir_all(dir).unwrap();
     let (code, frag) = expectation(&root().join(rel));
     let out = dir.join("out.png");
     let ext = rel.extension().and_then(|e| e.to_str()).unwrap_or("");

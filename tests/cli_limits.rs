@@ -259,14 +259,14 @@ fn an_inward_wound_mesh_is_explained_and_flipping_it_silences_the_warning() {
 #[test]
 fn dropped_triangles_are_counted_by_cause() {
     let d = tmpdir("dropped");
-    // triangle 1: a zero vertex normal; triangle 2: zero area (a repeated vertex); 3: fine
+    // triangles 1 and 2: a zero vertex normal; 3: zero area (a repeated vertex); 4: fine
     let obj = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 0\nvn 0 0 1\n\
-               f 1//1 2//2 3//2\nf 1//2 1//2 3//2\nf 1//2 3//2 4//2\n";
+               f 1//1 2//2 3//2\nf 2//2 3//2 4//1\nf 1//2 1//2 3//2\nf 1//2 3//2 4//2\n";
     let o = mesh_scene(&d, obj, "");
     let w = warnings(&o);
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
-        w[0].contains("2 mesh triangles dropped (1 with zero area or a non-finite vertex, 1 with a zero or NaN vertex normal)"),
+        w[0].contains("3 mesh triangles dropped (1 with zero area or a non-finite vertex, 2 with a zero or NaN vertex normal)"),
         "{w:?}"
     );
 }
