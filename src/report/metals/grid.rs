@@ -303,6 +303,7 @@ pub fn cell_scene(m: Material, col: Column, s: &Setup) -> Result<Scene, InputErr
             flip_normals: false,
         }],
         tables_loaded: Vec::new(),
+        warnings: Vec::new(),
     })
 }
 
