@@ -138,6 +138,10 @@ impl HighlightCosine for HalfCosine {
     fn cos_pow(wi: Vec3, wo: Vec3, alpha: f32) -> f32 {
         cos_pow_half(wi, wo, alpha)
     }
+
+    fn lobe(alpha: f64) -> crate::brdf::sampling::Lobe {
+        crate::brdf::sampling::Lobe::BlinnPhong { exponent: alpha }
+    }
 }
 
 /// A Blinn-Phong model (`blinn-phong`, `blinn-phong-normalized`): the Phong family with the

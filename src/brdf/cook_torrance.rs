@@ -426,6 +426,19 @@ impl Brdf for CookTorrance {
     fn diffuse_albedo(&self) -> Option<Spectrum> {
         (self.cfg.d > 0.0).then(|| self.cfg.rd.scaled(self.cfg.d))
     }
+
+    /// The microfacet lobe `D(h) cosθ_h` of each component of D (weight s·w_j) and a cosine
+    /// lobe for the diffuse part (weight d·mean r_d).
+    fn sampler(&self) -> Option<super::sampling::BrdfSampler> {
+        use super::sampling::{BrdfSampler, Lobe, spectrum_weight};
+        let c = &self.cfg;
+        let mut lobes = vec![(c.d * spectrum_weight(&c.rd), Lobe::Cosine)];
+        match &c.distribution {
+            Distribution::Single(n) => lobes.push((c.s, Lobe::Microfacet(*n))),
+            Distribution::Mixture(m) => lobes.extend(m.iter().map(|(w, n)| (c.s * w, Lobe::Microfacet(*n)))),
+        }
+        BrdfSampler::new(&lobes)
+    }
 }
 
 #[cfg(test)]

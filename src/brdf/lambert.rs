@@ -102,6 +102,10 @@ impl Brdf for Lambert {
         true
     }
 
+    fn sampler(&self) -> Option<super::sampling::BrdfSampler> {
+        Some(super::sampling::BrdfSampler::single(super::sampling::Lobe::Cosine))
+    }
+
     fn diffuse_albedo(&self) -> Option<Spectrum> {
         Some(if self.raw { self.rho.scaled(std::f64::consts::PI) } else { self.rho.clone() })
     }

@@ -47,6 +47,7 @@ pub mod plastic;
 pub mod poulin_fournier;
 pub mod registry;
 pub mod roughplastic;
+pub mod sampling;
 pub mod schlick;
 pub mod smooth_conductor;
 pub mod strauss;
@@ -182,6 +183,13 @@ pub trait Brdf: Send + Sync + Debug {
     /// light (a delta in direction too) it is not rendered unless the light has a radius.
     /// Default: none.
     fn specular_delta(&self) -> Option<Arc<dyn ScalarSpectral>> {
+        None
+    }
+
+    /// How to importance-sample directions ω_i for this model (a λ-independent mixture of
+    /// lobes with an exact pdf, [`sampling`]); `None`: the model is not sampled and lights with
+    /// extent use light sampling alone (the plan says so). Default: none.
+    fn sampler(&self) -> Option<sampling::BrdfSampler> {
         None
     }
 }

@@ -206,6 +206,10 @@ impl Brdf for OrenNayar {
         true
     }
 
+    fn sampler(&self) -> Option<super::sampling::BrdfSampler> {
+        Some(super::sampling::BrdfSampler::single(super::sampling::Lobe::Cosine))
+    }
+
     fn diffuse_albedo(&self) -> Option<Spectrum> {
         Some(self.rho.clone())
     }

@@ -173,6 +173,8 @@ pub fn cos_pow_between(a: Vec3, b: Vec3, alpha: f32) -> f32 {
 pub trait HighlightCosine: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// `c^α` for the two directions (both above the surface).
     fn cos_pow(wi: Vec3, wo: Vec3, alpha: f32) -> f32;
+    /// The sampling lobe of `c^α` ([`crate::brdf::sampling`]).
+    fn lobe(alpha: f64) -> crate::brdf::sampling::Lobe;
 }
 
 /// Phong's mirror cosine `r·v`, `r` the mirror direction of `l`.
@@ -183,6 +185,10 @@ impl HighlightCosine for MirrorCosine {
     #[inline]
     fn cos_pow(wi: Vec3, wo: Vec3, alpha: f32) -> f32 {
         cos_pow_between(reflect(wi), wo, alpha)
+    }
+
+    fn lobe(alpha: f64) -> crate::brdf::sampling::Lobe {
+        crate::brdf::sampling::Lobe::Phong { exponent: alpha }
     }
 }
 
@@ -306,6 +312,14 @@ impl<C: HighlightCosine> Brdf for PhongFamily<C> {
 
     fn diffuse_albedo(&self) -> Option<Spectrum> {
         self.diffuse.as_ref().map(Diffuse::albedo)
+    }
+
+    /// Cosine for the diffuse part and the highlight's own `c^α` lobe, weighted by the mean
+    /// albedo ρ_d and k_s.
+    fn sampler(&self) -> Option<crate::brdf::sampling::BrdfSampler> {
+        use crate::brdf::sampling::{BrdfSampler, Lobe, spectrum_weight};
+        let wd = self.diffuse.as_ref().map_or(0.0, |d| spectrum_weight(&d.albedo()));
+        BrdfSampler::new(&[(wd, Lobe::Cosine), (spectrum_weight(&self.ks), C::lobe(self.alpha as f64))])
     }
 }
 

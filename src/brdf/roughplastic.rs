@@ -216,6 +216,18 @@ impl Brdf for RoughPlastic {
         true
     }
 
+    /// The coating's microfacet lobe (weight mean k_s) and a cosine lobe for the base (weight
+    /// mean ρ), Mitsuba 3's `roughplastic` specular sampling weight s/(s + d).
+    fn sampler(&self) -> Option<super::sampling::BrdfSampler> {
+        use super::microfacet::Distribution;
+        use super::sampling::{BrdfSampler, Lobe, spectrum_weight};
+        let Distribution::Single(n) = &self.coating.config().distribution else { return None };
+        BrdfSampler::new(&[
+            (spectrum_weight(&self.rho), Lobe::Cosine),
+            (spectrum_weight(&self.ks), Lobe::Microfacet(*n)),
+        ])
+    }
+
     fn diffuse_albedo(&self) -> Option<Spectrum> {
         Some(self.rho.clone())
     }

@@ -92,6 +92,7 @@ fn may_block(b: Bounds, a: Bounds, light: &LightKind) -> bool {
     let (target, dir) = match *light {
         LightKind::Point { position } => (Some(position), DVec3::ZERO),
         LightKind::Directional { direction } => (None, -direction),
+        LightKind::Area { .. } | LightKind::Environment => return true,
     };
     match (b, a) {
         (Bounds::Unbounded, _) | (_, Bounds::Unbounded) => true,
@@ -134,7 +135,9 @@ pub fn shadow_rays_needed(scene: &Scene) -> Vec<Vec<bool>> {
                 .lights
                 .iter()
                 .map(|l| {
-                    bounds[a].1
+                    // lights with extent: shadow rays are always traced
+                    l.kind.is_sampled()
+                        || bounds[a].1
                         || (0..bounds.len()).any(|b| b != a && may_block(bounds[b].0, bounds[a].0, &l.kind))
                 })
                 .collect()

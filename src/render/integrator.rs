@@ -64,6 +64,8 @@ pub struct Context<'a> {
     vertex_estimator: Option<Estimator>,
     /// Per object: how its surface is shaded.
     surfaces: Vec<Surface>,
+    /// Direct lighting from area and environment lights (inactive without them).
+    direct: super::direct::Direct,
 }
 
 impl<'a> Context<'a> {
@@ -79,7 +81,8 @@ impl<'a> Context<'a> {
         let needs_exact_vertices =
             estimator.is_monte_carlo() && surfaces.iter().any(|s| !matches!(s, Surface::Phong));
         let vertex_estimator = if needs_exact_vertices { Some(Estimator::exact_for(scene)?) } else { None };
-        Ok(Context { scene, world, plan, estimator, vertex_estimator, surfaces })
+        let direct = super::direct::Direct::new(scene);
+        Ok(Context { scene, world, plan, estimator, vertex_estimator, surfaces, direct })
     }
 
     pub fn fill_precompute_stats(&self, stats: &mut Stats) {
@@ -155,6 +158,9 @@ impl<'a> Context<'a> {
             return;
         }
         for (li, light) in self.scene.lights.iter().enumerate() {
+            if light.kind.is_sampled() {
+                continue;
+            }
             let ls = light.sample(hit.p.as_dvec3());
             let wi = ls.wi.as_vec3();
             if hit.ng.dot(wi) <= 0.0 {
@@ -235,6 +241,12 @@ impl<'a> Context<'a> {
     ) -> SampleValue {
         let (film, ray, key) = self.camera_ray(px, py, s);
         counters.camera_rays += 1;
+        if self.direct.active() {
+            let t = self.world.intersect(&ray).map(|h| h.t);
+            if let Some(xyz) = self.direct.camera(self.scene, &ray, t) {
+                return SampleValue { film, xyz, coverage: if t.is_some() { 1.0 } else { 0.0 } };
+            }
+        }
         let (hit, wo) = match self.visible_hit(&ray) {
             None => return SampleValue { film, xyz: DVec3::ZERO, coverage: 0.0 },
             Some(Err(())) => return SampleValue { film, xyz: DVec3::ZERO, coverage: 1.0 },
@@ -247,14 +259,18 @@ impl<'a> Context<'a> {
         let has_delta = self.plan.materials[material].delta.is_some();
         if !matches!(self.surfaces[object], Surface::Phong) {
             let mut xyz = super::shading::shade(self, &hit, scratch, counters);
-            if has_delta {
+            if has_delta || self.direct.active() {
                 let wl = est.wavelengths(sc, key, s, self.spp());
                 let frame = hit.shading_frame();
                 let wo_l = frame.to_local(wo);
-                let mut lit = std::mem::take(&mut scratch.lit);
-                self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
-                xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
-                scratch.lit = lit;
+                if has_delta {
+                    let mut lit = std::mem::take(&mut scratch.lit);
+                    self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
+                    xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
+                    scratch.lit = lit;
+                }
+                xyz +=
+                    self.direct.shade(self, &hit, &frame, wo_l, material, (key, s), &wl, scratch, counters);
             }
             return SampleValue { film, xyz, coverage: 1.0 };
         }
@@ -272,6 +288,7 @@ impl<'a> Context<'a> {
             xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
         }
         scratch.lit = lit;
+        xyz += self.direct.shade(self, &hit, &frame, wo_l, material, (key, s), &wl, scratch, counters);
         xyz += est.ambient(material, &wl, counters);
         SampleValue { film, xyz, coverage: 1.0 }
     }

@@ -6,6 +6,7 @@
 //! dimension) and every pixel is reduced in a fixed order, so the image does not depend on the
 //! thread count or the tile size.
 
+pub mod direct;
 pub mod estimator;
 pub mod film;
 pub mod integrator;

@@ -14,6 +14,10 @@ pub mod dim {
     pub const PIXEL: u32 = 0;
     pub const WAVELENGTH: u32 = 1;
     pub const WAVELENGTH_JITTER: u32 = 2;
+    /// BRDF sampling for lights with extent: the lobe choice, then a 2D pattern at +1.
+    pub const BRDF: u32 = 8;
+    /// Light sampling: sampled light k uses the 2D pattern at `LIGHT + k`.
+    pub const LIGHT: u32 = 16;
 }
 
 #[inline]
@@ -81,15 +85,29 @@ pub fn pixel_position(seed: u64, pixel: u64, s: u32, n: u32) -> (f64, f64) {
     if n <= 1 {
         return (0.5, 0.5);
     }
+    cmj_2d(seed, pixel, s, n, dim::PIXEL)
+}
+
+/// Sample `s` of `n` of a correlated multi-jittered 2D pattern in [0, 1)² for `dimension`
+/// (each dimension scrambled by its own permutation); uniform random when n = 1.
+pub fn stratified_2d(seed: u64, pixel: u64, s: u32, n: u32, dimension: u32) -> (f64, f64) {
+    if n <= 1 {
+        return (uniform(seed, pixel, s, dimension), uniform(seed, pixel, s, dimension + 100));
+    }
+    cmj_2d(seed, pixel, s, n, dimension)
+}
+
+/// Kensler's correlated multi-jittered sample `s` of `n` (n ≥ 2) keyed by `dimension`.
+fn cmj_2d(seed: u64, pixel: u64, s: u32, n: u32, dimension: u32) -> (f64, f64) {
     // m × k grid with m·k ≥ n, as square as possible (Kensler's cmj with a = 1)
     let m = (n as f64).sqrt().floor().max(1.0) as u32;
     let k = n.div_ceil(m);
-    let p = (hash(seed, pixel, 0, dim::PIXEL) >> 32) as u32;
+    let p = (hash(seed, pixel, 0, dimension) >> 32) as u32;
     let s = permute(s, n, p.wrapping_mul(0x51633e2d));
     let sx = permute(s % m, m, p.wrapping_mul(0xa511e9b3));
     let sy = permute(s / m, k, p.wrapping_mul(0x63d83595));
-    let jx = uniform(seed, pixel, s, dim::PIXEL);
-    let jy = uniform(seed, pixel, s, dim::PIXEL + 100);
+    let jx = uniform(seed, pixel, s, dimension);
+    let jy = uniform(seed, pixel, s, dimension + 100);
     let x = (s % m) as f64 + (sy as f64 + jx) / k as f64;
     let y = (s / m) as f64 + (sx as f64 + jy) / m as f64;
     ((x / m as f64).min(1.0 - f64::EPSILON), (y / k as f64).min(1.0 - f64::EPSILON))

@@ -19,6 +19,12 @@
 //! `L(λ) = I(λ)/(π r²)` from any distance (intensity `I = L π r²`, no 1/d²). Every other term
 //! still treats the light as a point (`docs/htsg.md`, "The specular spike").
 //!
+//! Area light (`radiance_scale = s`: `L(λ) = s·S(λ)` [W m⁻² sr⁻¹ nm⁻¹], Mitsuba's `area`
+//! `radiance`; `power_w = Φ`: `L(λ) = Φ·S(λ)/(π A ∫S dλ)` per emitting side of area A;
+//! `luminous_scale`) and constant environment (`radiance_scale`, `luminous_scale`): conventions
+//! §2. They are sampled per pixel sample with MIS (`render::direct`), not through
+//! [`Light::sample`].
+//!
 //! Irradiance at a surface point: `E(λ) = I(λ) cosθ_i f_att(d)`, `f_att` one of
 //! `inverse-square` 1/d² (default), `quadratic` 1/(a + b d + c d²) (no min(1, ·) clamp unless
 //! `clamp = true`), `none` 1.
@@ -28,6 +34,7 @@ use std::sync::Arc;
 
 use glam::DVec3;
 
+use super::emitter::EmitterShape;
 use crate::colour::Observer;
 use crate::error::InputError;
 use crate::spectrum::{LAMBDA_MIN, N_1NM, Spectrum};
@@ -144,6 +151,20 @@ pub enum LightKind {
     Point { position: DVec3 },
     /// Parallel light travelling along unit `direction` (Mitsuba's convention).
     Directional { direction: DVec3 },
+    /// An area light: uniform radiance `scale × S_norm(λ)` leaving `shape` along its normal
+    /// (both sides when `twosided`); seen by camera rays ([`super::emitter`]).
+    Area { shape: EmitterShape, twosided: bool },
+    /// A constant environment: radiance `scale × S_norm(λ)` from every direction (Mitsuba's
+    /// `constant`); seen by camera rays that miss the scene.
+    Environment,
+}
+
+impl LightKind {
+    /// Whether the light has extent (area or environment): sampled per pixel sample with MIS
+    /// (`render::direct`) rather than evaluated once like a point or directional light.
+    pub fn is_sampled(&self) -> bool {
+        matches!(self, LightKind::Area { .. } | LightKind::Environment)
+    }
 }
 
 /// How the user gave a light's strength.
@@ -153,6 +174,8 @@ pub enum LightUnit {
     PowerW(f64),
     LuminousScale(f64),
     IrradianceScale(f64),
+    /// Area and environment lights: `L(λ) = s·S(λ)` [W m⁻² sr⁻¹ nm⁻¹] (Mitsuba's `radiance`).
+    RadianceScale(f64),
 }
 
 /// A light: `scale × shape.spectrum(λ)` is I(λ) (point) or E⊥(λ) (directional).
@@ -179,7 +202,8 @@ impl Light {
             LightUnit::IntensityScale(v)
             | LightUnit::PowerW(v)
             | LightUnit::LuminousScale(v)
-            | LightUnit::IrradianceScale(v) => v,
+            | LightUnit::IrradianceScale(v)
+            | LightUnit::RadianceScale(v) => v,
         };
         if !(value >= 0.0) || !value.is_finite() {
             return Err(InputError::msg(format!("light strength {value} must be finite and ≥ 0")));
@@ -190,9 +214,27 @@ impl Light {
                     "a directional light takes `irradiance_scale` or `luminous_scale`",
                 ));
             }
-            (LightKind::Point { .. }, LightUnit::IrradianceScale(_)) => {
+            (LightKind::Point { .. }, LightUnit::IrradianceScale(_) | LightUnit::RadianceScale(_)) => {
                 return Err(InputError::msg(
                     "a point light takes `intensity_scale`, `power_w` or `luminous_scale`",
+                ));
+            }
+            (LightKind::Directional { .. }, LightUnit::RadianceScale(_)) => {
+                return Err(InputError::msg(
+                    "a directional light takes `irradiance_scale` or `luminous_scale`",
+                ));
+            }
+            (LightKind::Area { .. }, LightUnit::IntensityScale(_) | LightUnit::IrradianceScale(_)) => {
+                return Err(InputError::msg(
+                    "an area light takes `radiance_scale`, `power_w` or `luminous_scale`",
+                ));
+            }
+            (
+                LightKind::Environment,
+                LightUnit::IntensityScale(_) | LightUnit::IrradianceScale(_) | LightUnit::PowerW(_),
+            ) => {
+                return Err(InputError::msg(
+                    "an environment light takes `radiance_scale` or `luminous_scale`",
                 ));
             }
             _ => {}
@@ -204,11 +246,20 @@ impl Light {
         }
         let (shape, y) = LightShape::new(name, spectrum)?;
         let scale = match unit {
-            LightUnit::IntensityScale(s) | LightUnit::IrradianceScale(s) => s * y,
+            LightUnit::IntensityScale(s) | LightUnit::IrradianceScale(s) | LightUnit::RadianceScale(s) => {
+                s * y
+            }
             LightUnit::LuminousScale(s) => s,
             LightUnit::PowerW(phi) => {
                 let integral = integral_360_830(spectrum);
-                phi * y / (4.0 * std::f64::consts::PI * integral)
+                match kind {
+                    // Φ = π A ∫L dλ per emitting side (a Lambertian emitter's exitance is π L)
+                    LightKind::Area { shape, twosided } => {
+                        let sides = if twosided { 2.0 } else { 1.0 };
+                        phi * y / (sides * std::f64::consts::PI * shape.area() * integral)
+                    }
+                    _ => phi * y / (4.0 * std::f64::consts::PI * integral),
+                }
             }
         };
         let kind = match kind {
@@ -264,6 +315,10 @@ impl Light {
             }
             LightKind::Directional { direction } => {
                 LightSample { wi: -direction, distance: f64::INFINITY, value: self.scale, p_light: None }
+            }
+            // lights with extent are sampled with MIS (`render::direct`); as a delta they give 0
+            LightKind::Area { .. } | LightKind::Environment => {
+                LightSample { wi: DVec3::Z, distance: f64::INFINITY, value: 0.0, p_light: None }
             }
         }
     }

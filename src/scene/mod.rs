@@ -6,9 +6,11 @@
 //! radiance in W m⁻² sr⁻¹ nm⁻¹.
 
 pub mod camera;
+pub mod emitter;
 pub mod light;
 pub mod mitsuba;
 pub mod spectrum_spec;
+mod toml_emitters;
 pub mod toml_format;
 mod toml_items;
 mod toml_objects;
@@ -18,7 +20,8 @@ use std::sync::Arc;
 use glam::DVec3;
 
 pub use camera::{Camera, Projection};
-pub use light::{Attenuation, Light, LightKind, LightSample, LightShape};
+pub use emitter::EmitterShape;
+pub use light::{Attenuation, Light, LightKind, LightSample, LightShape, LightUnit};
 
 use crate::brdf::Brdf;
 use crate::colour::Observer;

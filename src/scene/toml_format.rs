@@ -70,6 +70,18 @@ pub(super) struct LightToml {
     pub irradiance_scale: Option<Spanned<f64>>,
     pub attenuation: Option<Spanned<Value>>,
     pub radius_m: Option<Spanned<f64>>,
+    /// Area and environment lights: `L(λ) = s·S(λ)`.
+    pub radiance_scale: Option<Spanned<f64>>,
+    /// Area lights: `sphere`, `disk` or `rectangle`.
+    pub shape: Option<Spanned<String>>,
+    /// Area spheres.
+    pub center: Option<Spanned<[f64; 3]>>,
+    /// Area spheres.
+    pub radius: Option<Spanned<f64>>,
+    /// Area disks and rectangles: placement of the canonical shape.
+    pub transform: Option<Vec<Spanned<TransformToml>>>,
+    /// Area lights: emit from both sides.
+    pub twosided: Option<Spanned<bool>>,
 }
 
 /// One step of an object's `transform` list.

@@ -330,12 +330,13 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
         ("power_w", &t.power_w),
         ("luminous_scale", &t.luminous_scale),
         ("irradiance_scale", &t.irradiance_scale),
+        ("radiance_scale", &t.radiance_scale),
     ]
     .into_iter()
     .filter_map(|(n, v)| v.as_ref().map(|v| (n, v)))
     .collect();
     let [(unit_name, value)] = units.as_slice() else {
-        return at.err(l.span(), "a light takes exactly one of `intensity_scale`, `power_w`, `luminous_scale` (point) or `irradiance_scale`, `luminous_scale` (directional)");
+        return at.err(l.span(), "a light takes exactly one of `intensity_scale`, `power_w`, `luminous_scale` (point), `irradiance_scale`, `luminous_scale` (directional) or `radiance_scale`, `power_w`, `luminous_scale` (area, environment)");
     };
     let v = at.finite(value, unit_name)?;
     if v < 0.0 {
@@ -345,8 +346,14 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
         "intensity_scale" => LightUnit::IntensityScale(v),
         "power_w" => LightUnit::PowerW(v),
         "luminous_scale" => LightUnit::LuminousScale(v),
+        "radiance_scale" => LightUnit::RadianceScale(v),
         _ => LightUnit::IrradianceScale(v),
     };
+    if matches!(t.kind.get_ref().as_str(), "area" | "environment") {
+        let kind = super::toml_emitters::kind(at, l)?;
+        return Light::new(kind, &name, &s, unit, Attenuation::InverseSquare).map_err(at.locate(l.span()));
+    }
+    super::toml_emitters::reject_area_fields(at, t)?;
     let kind = match t.kind.get_ref().as_str() {
         "point" => {
             if let Some(d) = &t.direction {
@@ -369,7 +376,7 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
                 loc(at.file, at.text, t.kind.span()),
                 format!("unknown light type `{other}`"),
             )
-            .with_hint(did_you_mean(other, &["point", "directional"])));
+            .with_hint(did_you_mean(other, &["point", "directional", "area", "environment"])));
         }
     };
     let attenuation = match &t.attenuation {

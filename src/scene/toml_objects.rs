@@ -216,7 +216,7 @@ pub(super) fn segments(at: &At, n: &Spanned<i64>) -> Result<u32, InputError> {
     }
 }
 
-fn transform_step(at: &At, s: &Spanned<TransformToml>) -> Result<DMat4, InputError> {
+pub(super) fn transform_step(at: &At, s: &Spanned<TransformToml>) -> Result<DMat4, InputError> {
     let t = s.get_ref();
     let n = [t.translate.is_some(), t.rotate.is_some(), t.scale.is_some(), t.matrix.is_some()]
         .iter()

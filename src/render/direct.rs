@@ -1,0 +1,353 @@
+//! Direct lighting from lights with extent (area lights and the constant environment), one
+//! bounce, with multiple importance sampling (Veach 1997, ch. 9; Mitsuba 3's `direct` with
+//! `emitter_samples = bsdf_samples = 1`):
+//!
+//! `L_o = Σ_lights w_l · f_r L_e cosθ_i / p_l  +  w_b · f_r L_e cosθ_i / p_b`,
+//! `w_l = p_l²/(p_l² + p_b²)`, `w_b = p_b²/(p_b² + p_l²)` (the power heuristic, β = 2), where the
+//! light sample is drawn from each sampled light (pdf p_l, `scene::emitter`; the environment by
+//! a cosine lobe about the shading normal) and the BRDF sample from the material's
+//! [`BrdfSampler`] (pdf p_b). A model without a sampler uses light sampling alone (w_l = 1).
+//!
+//! **Spectrally exact**: an emitter's radiance is `scale × S_norm(λ)`, the same at every point
+//! and direction, so each sample's contribution is `(scale cosθ_i w / p) × XYZ[f_r · S_norm]`:
+//! the spatial integral is Monte Carlo, the wavelength integral is the spectral mode's own
+//! (`auto`: the plan's precomputed constants and tables, noise-free in λ). The geometric
+//! weight goes through [`LitLight::g`] exactly as a point light's `scale cosθ_i / d²` does.
+//!
+//! Emitters are not occluders (they do not block shadow rays or each other); camera rays see
+//! an area light's front (both sides when `twosided`) and the environment where they miss.
+
+use glam::{DVec3, Vec3};
+
+use super::estimator::{LightQuery, Wavelengths};
+use super::integrator::{Context, LitLight};
+use super::sampler::{dim, stratified_2d, uniform};
+use super::spectral::Scratch;
+use super::stats::Counters;
+use crate::brdf::sampling::BrdfSampler;
+use crate::geometry::{Frame, Hit, Ray};
+use crate::scene::emitter::{ShapeHit, concentric_disk};
+use crate::scene::{Light, LightKind, Scene};
+use crate::spectrum::N_1NM;
+
+/// What direct lighting from sampled lights needs, built once per render.
+#[derive(Debug, Default)]
+pub struct Direct {
+    /// Indices of the lights with extent.
+    pub lights: Vec<usize>,
+    /// Per material: its BRDF sampler (`None`: light sampling alone).
+    pub samplers: Vec<Option<BrdfSampler>>,
+    /// Per light: XYZ of `scale × S_norm` (the 1 nm sum), what a camera ray sees.
+    pub emission: Vec<DVec3>,
+}
+
+/// Veach's power heuristic w = a²/(a² + b²) (1 when b = 0, 0 when a is not finite).
+#[inline]
+pub fn power_heuristic(a: f64, b: f64) -> f64 {
+    if !a.is_finite() {
+        return if b.is_finite() { 1.0 } else { 0.0 };
+    }
+    let (a2, b2) = (a * a, b * b);
+    if a2 + b2 > 0.0 { a2 / (a2 + b2) } else { 0.0 }
+}
+
+/// A direction sampled toward a light.
+#[derive(Clone, Copy, Debug)]
+pub struct EmitterSample {
+    /// Unit direction toward the light.
+    pub wi: DVec3,
+    /// Solid-angle pdf.
+    pub pdf: f64,
+    /// The point a shadow ray ends at (`None`: to infinity).
+    pub target: Option<DVec3>,
+    /// Distance (∞ for the environment).
+    pub distance: f64,
+}
+
+/// Sample light `light` from `p` with shading normal `n` (unit) and uniforms `u`; `None` when
+/// the light does not emit toward `p` for this sample.
+pub fn sample_emitter(light: &Light, p: DVec3, n: DVec3, u: (f64, f64)) -> Option<EmitterSample> {
+    match light.kind {
+        LightKind::Area { shape, twosided } => {
+            let s = shape.sample(p, u)?;
+            if !twosided && s.n.dot(s.wi) >= 0.0 {
+                return None;
+            }
+            Some(EmitterSample { wi: s.wi, pdf: s.pdf, target: Some(s.p), distance: s.distance })
+        }
+        LightKind::Environment => {
+            let (x, y) = concentric_disk(u);
+            let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+            let (t1, t2) = crate::scene::emitter::orthonormal(n);
+            let wi = t1 * x + t2 * y + n * z;
+            (z > 0.0).then_some(EmitterSample {
+                wi,
+                pdf: z / std::f64::consts::PI,
+                target: None,
+                distance: f64::INFINITY,
+            })
+        }
+        _ => None,
+    }
+}
+
+/// The environment's light-sampling pdf of `wi` at shading normal `n`.
+#[inline]
+pub fn environment_pdf(n: DVec3, wi: DVec3) -> f64 {
+    n.dot(wi).max(0.0) / std::f64::consts::PI
+}
+
+/// Whether an area light emits toward the ray that met it at `h` travelling along `d`.
+#[inline]
+fn emits_toward(light: &Light, h: &ShapeHit, d: DVec3) -> bool {
+    match light.kind {
+        LightKind::Area { twosided, .. } => twosided || h.n.dot(d) < 0.0,
+        _ => false,
+    }
+}
+
+impl Direct {
+    /// For `scene` (empty when it has no light with extent).
+    pub fn new(scene: &Scene) -> Direct {
+        let lights: Vec<usize> =
+            scene.lights.iter().enumerate().filter(|(_, l)| l.kind.is_sampled()).map(|(i, _)| i).collect();
+        if lights.is_empty() {
+            return Direct::default();
+        }
+        let cmf = scene.settings.observer.cmf();
+        let emission = scene
+            .lights
+            .iter()
+            .map(|l| {
+                let xyz: DVec3 = (0..N_1NM).map(|i| cmf.xyz[i] * l.shape.values_1nm[i]).sum();
+                xyz * (l.scale / cmf.y_sum)
+            })
+            .collect();
+        let samplers = scene.materials.iter().map(|m| m.brdf.sampler()).collect();
+        Direct { lights, samplers, emission }
+    }
+
+    /// Whether the scene has lights with extent.
+    pub fn active(&self) -> bool {
+        !self.lights.is_empty()
+    }
+
+    /// The nearest area light the ray meets before `t_max` (ray units), if it emits toward the
+    /// ray's origin: (light, hit). `Err(())`: the nearest one faces away (black).
+    fn nearest_emitter(
+        &self,
+        scene: &Scene,
+        o: DVec3,
+        d: DVec3,
+        t_max: f64,
+    ) -> Option<Result<(usize, ShapeHit), ()>> {
+        let mut best: Option<(usize, ShapeHit)> = None;
+        for &li in &self.lights {
+            if let LightKind::Area { shape, .. } = scene.lights[li].kind {
+                let tm = best.map_or(t_max, |(_, h)| h.t);
+                if let Some(h) = shape.intersect(o, d, 0.0, tm) {
+                    best = Some((li, h));
+                }
+            }
+        }
+        let (li, h) = best?;
+        Some(if emits_toward(&scene.lights[li], &h, d) { Ok((li, h)) } else { Err(()) })
+    }
+
+    /// What a camera ray sees of the emitters: `Some(xyz)` when an area light is nearer than
+    /// the scene's geometry (`t_geometry`, ray units; ∞ on a miss) or, on a miss, the
+    /// environment; `None`: the geometry (or nothing) is seen.
+    pub fn camera(&self, scene: &Scene, ray: &Ray, t_geometry: Option<f32>) -> Option<DVec3> {
+        if !self.active() {
+            return None;
+        }
+        let t_max = t_geometry.map_or(f64::INFINITY, |t| t as f64);
+        match self.nearest_emitter(scene, ray.o.as_dvec3(), ray.d.as_dvec3(), t_max) {
+            Some(Ok((li, _))) => return Some(self.emission[li]),
+            Some(Err(())) => return Some(DVec3::ZERO),
+            None => {}
+        }
+        if t_geometry.is_some() {
+            return None;
+        }
+        let env: DVec3 = self
+            .lights
+            .iter()
+            .filter(|&&li| matches!(scene.lights[li].kind, LightKind::Environment))
+            .map(|&li| self.emission[li])
+            .sum();
+        Some(env)
+    }
+
+    /// XYZ of the light with extent reflected at `hit` toward `wo_l` (module doc): one light
+    /// sample per sampled light and one BRDF sample, MIS-weighted.
+    #[allow(clippy::too_many_arguments)]
+    pub fn shade(
+        &self,
+        ctx: &Context,
+        hit: &Hit,
+        frame: &Frame,
+        wo_l: Vec3,
+        material: usize,
+        (key, s): (u64, u32),
+        wl: &Wavelengths,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        if !self.active() || wo_l.z <= 0.0 {
+            return DVec3::ZERO;
+        }
+        let sc = ctx.scene;
+        let (seed, spp) = (sc.settings.seed, ctx.spp());
+        let p = hit.p.as_dvec3();
+        let n = frame.z.as_dvec3();
+        let sampler = self.samplers[material].as_ref();
+        let wo_d = wo_l.as_dvec3();
+        let mut xyz = DVec3::ZERO;
+        for (k, &li) in self.lights.iter().enumerate() {
+            let light = &sc.lights[li];
+            let u = stratified_2d(seed, key, s, spp, dim::LIGHT + k as u32);
+            let Some(es) = sample_emitter(light, p, n, u) else { continue };
+            let wi = es.wi.as_vec3();
+            if hit.ng.dot(wi) <= 0.0 {
+                continue;
+            }
+            let wi_l = frame.to_local(wi);
+            if wi_l.z <= 0.0 {
+                continue;
+            }
+            counters.shadow_rays += 1;
+            let blocked = match es.target {
+                Some(t) => ctx.world.occluded(hit, t.as_vec3()),
+                None => ctx.world.occluded_dir(hit, wi),
+            };
+            if blocked {
+                continue;
+            }
+            let pb = sampler.map_or(0.0, |b| b.pdf(wo_d, wi_l.as_dvec3()));
+            let g = light.scale * wi_l.z as f64 * power_heuristic(es.pdf, pb) / es.pdf;
+            xyz += self.contribution(ctx, material, li, wi_l, g, es.distance, wo_l, wl, scratch, counters);
+        }
+        if let Some(b) = sampler {
+            let u0 = uniform(seed, key, s, dim::BRDF);
+            let (u1, u2) = stratified_2d(seed, key, s, spp, dim::BRDF + 1);
+            if let Some((wi_d, pb)) = b.sample(wo_d, (u0, u1, u2)) {
+                xyz +=
+                    self.brdf_sample(ctx, hit, frame, p, n, material, wi_d, pb, wo_l, wl, scratch, counters);
+            }
+        }
+        xyz
+    }
+
+    /// The BRDF sample ω_i (local, pdf `pb`): what it reaches, MIS-weighted.
+    #[allow(clippy::too_many_arguments)]
+    fn brdf_sample(
+        &self,
+        ctx: &Context,
+        hit: &Hit,
+        frame: &Frame,
+        p: DVec3,
+        n: DVec3,
+        material: usize,
+        wi_d: DVec3,
+        pb: f64,
+        wo_l: Vec3,
+        wl: &Wavelengths,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        let sc = ctx.scene;
+        let wi_l = wi_d.as_vec3();
+        let wi = frame.to_world(wi_l).normalize();
+        if hit.ng.dot(wi) <= 0.0 {
+            return DVec3::ZERO;
+        }
+        counters.shadow_rays += 1;
+        let ray = hit.spawn_ray(wi);
+        let t_geo = ctx.world.intersect(&ray).map_or(f64::INFINITY, |h| h.t as f64);
+        let (o, d) = (ray.o.as_dvec3(), ray.d.as_dvec3());
+        let mut xyz = DVec3::ZERO;
+        match self.nearest_emitter(sc, o, d, t_geo) {
+            Some(Ok((li, h))) => {
+                let LightKind::Area { shape, .. } = sc.lights[li].kind else { return xyz };
+                let pl = shape.pdf(p, (h.p - p).normalize(), &h);
+                let g = sc.lights[li].scale * wi_l.z as f64 * power_heuristic(pb, pl) / pb;
+                xyz += self.contribution(ctx, material, li, wi_l, g, h.t, wo_l, wl, scratch, counters);
+            }
+            Some(Err(())) => {}
+            None if t_geo.is_infinite() => {
+                for &li in &self.lights {
+                    if matches!(sc.lights[li].kind, LightKind::Environment) {
+                        let pl = environment_pdf(n, wi.as_dvec3());
+                        let g = sc.lights[li].scale * wi_l.z as f64 * power_heuristic(pb, pl) / pb;
+                        xyz += self.contribution(
+                            ctx,
+                            material,
+                            li,
+                            wi_l,
+                            g,
+                            f64::INFINITY,
+                            wo_l,
+                            wl,
+                            scratch,
+                            counters,
+                        );
+                    }
+                }
+            }
+            None => {}
+        }
+        xyz
+    }
+
+    /// `g × XYZ[f_r(ω_i, ω_o) S_norm]` through the render's estimator.
+    #[allow(clippy::too_many_arguments)]
+    fn contribution(
+        &self,
+        ctx: &Context,
+        material: usize,
+        li: usize,
+        wi_l: Vec3,
+        g: f64,
+        distance: f64,
+        wo_l: Vec3,
+        wl: &Wavelengths,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        if !(g > 0.0) || !g.is_finite() {
+            return DVec3::ZERO;
+        }
+        let lit = LitLight { light: li, wi_l, g, distance };
+        g * ctx.estimator().light_xyz(
+            ctx.scene,
+            LightQuery { material, light: &lit, wo: wo_l },
+            wl,
+            scratch,
+            counters,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mis_weights_sum_to_one() {
+        let mut state = 7u64;
+        for _ in 0..10_000 {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let a = ((state >> 11) as f64 / (1u64 << 53) as f64 * 40.0 - 20.0).exp();
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let b = ((state >> 11) as f64 / (1u64 << 53) as f64 * 40.0 - 20.0).exp();
+            let s = power_heuristic(a, b) + power_heuristic(b, a);
+            assert!((s - 1.0).abs() < 1e-12, "w({a}, {b}) + w({b}, {a}) = {s}");
+        }
+        assert_eq!(power_heuristic(1.0, 0.0), 1.0);
+        assert_eq!(power_heuristic(0.0, 1.0), 0.0);
+        assert_eq!(power_heuristic(f64::INFINITY, 1.0) + power_heuristic(1.0, f64::INFINITY), 1.0);
+        // the power heuristic, not the balance heuristic
+        assert!((power_heuristic(2.0, 1.0) - 0.8).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,100 @@
+//! `[[lights]]` of `type = "area"` (sphere, disk, rectangle) and `type = "environment"` in a TOML
+//! scene (`docs/scene-format.md`), with located errors.
+
+use glam::DMat4;
+use toml::Spanned;
+
+use super::emitter::EmitterShape;
+use super::light::LightKind;
+use super::toml_format::LightToml;
+use super::toml_items::At;
+use crate::error::{InputError, did_you_mean};
+
+/// The fields only area lights take, by name (for the error on other lights).
+fn area_fields(t: &LightToml) -> [(&'static str, Option<std::ops::Range<usize>>); 5] {
+    [
+        ("shape", t.shape.as_ref().map(|v| v.span())),
+        ("center", t.center.as_ref().map(|v| v.span())),
+        ("radius", t.radius.as_ref().map(|v| v.span())),
+        ("twosided", t.twosided.as_ref().map(|v| v.span())),
+        ("transform", t.transform.as_ref().and_then(|v| v.first()).map(|v| v.span())),
+    ]
+}
+
+/// An error for area-light fields on a point or directional light.
+pub(super) fn reject_area_fields(at: &At, t: &LightToml) -> Result<(), InputError> {
+    for (name, span) in area_fields(t) {
+        if let Some(span) = span {
+            return at.err(span, format!("`{name}` is for area lights (`type = \"area\"`)"));
+        }
+    }
+    Ok(())
+}
+
+/// The kind of an `area` or `environment` light.
+pub(super) fn kind(at: &At, l: &Spanned<LightToml>) -> Result<LightKind, InputError> {
+    let t = l.get_ref();
+    let fields: [(&str, Option<std::ops::Range<usize>>); 4] = [
+        ("position", t.position.as_ref().map(|v| v.span())),
+        ("direction", t.direction.as_ref().map(|v| v.span())),
+        ("attenuation", t.attenuation.as_ref().map(|v| v.span())),
+        ("radius_m", t.radius_m.as_ref().map(|v| v.span())),
+    ];
+    for (name, span) in fields {
+        if let Some(span) = span {
+            return at.err(span, format!("`{name}` is for point and directional lights"));
+        }
+    }
+    if t.kind.get_ref() == "environment" {
+        for (name, span) in area_fields(t) {
+            if let Some(span) = span {
+                return at.err(span, format!("`{name}` is for area lights; an environment is everywhere"));
+            }
+        }
+        return Ok(LightKind::Environment);
+    }
+    let Some(shape) = &t.shape else {
+        return at.err(l.span(), "an area light needs `shape` (\"sphere\", \"disk\" or \"rectangle\")");
+    };
+    let twosided = t.twosided.as_ref().is_some_and(|b| *b.get_ref());
+    let mut m = DMat4::IDENTITY;
+    for step in t.transform.iter().flatten() {
+        m = super::toml_objects::transform_step(at, step)? * m;
+    }
+    let es = match shape.get_ref().as_str() {
+        "sphere" => {
+            if let Some(tr) = t.transform.as_ref().and_then(|v| v.first()) {
+                return at
+                    .err(tr.span(), "an area sphere is placed by `center` and `radius`, not `transform`");
+            }
+            let (Some(c), Some(r)) = (&t.center, &t.radius) else {
+                return at.err(l.span(), "an area sphere needs `center` and `radius`");
+            };
+            EmitterShape::sphere(at.vec3(c, "center")?, at.finite(r, "radius")?)
+                .map_err(at.locate(r.span()))?
+        }
+        "disk" | "rectangle" => {
+            for (name, span) in [
+                ("center", t.center.as_ref().map(|v| v.span())),
+                ("radius", t.radius.as_ref().map(|v| v.span())),
+            ] {
+                if let Some(span) = span {
+                    return at.err(
+                        span,
+                        format!("`{name}` is for area spheres; place a disk or rectangle by `transform`"),
+                    );
+                }
+            }
+            let rect = shape.get_ref() == "rectangle";
+            EmitterShape::planar(rect, m).map_err(at.locate(l.span()))?
+        }
+        other => {
+            return Err(InputError::new(
+                super::toml_format::loc(at.file, at.text, shape.span()),
+                format!("unknown area light shape `{other}`"),
+            )
+            .with_hint(did_you_mean(other, &["sphere", "disk", "rectangle"])));
+        }
+    };
+    Ok(LightKind::Area { shape: es, twosided })
+}

@@ -1,0 +1,145 @@
+//! Area and environment lights against closed forms (conventions §2; `render::direct`):
+//!
+//! * a white Lambertian (albedo 1) under a constant environment of radiance L reflects exactly
+//!   L (the furnace test), and albedo ρ reflects ρL;
+//! * a uniform sphere light of radiance L subtending the half-angle α gives, at normal
+//!   incidence, E = π L sin²α (Lambert's law integrated over the cone);
+//! * a uniform disk of radius r at distance d on its axis gives E = π L r²/(r² + d²);
+//! * a square [−a, a]² at distance d on its axis gives E = 4 L [X/√(1+X²)·atan(X/√(1+X²))]·2/2
+//!   with X = a/d (the differential-area-to-parallel-rectangle configuration factor, four
+//!   corner rectangles; Howell's catalogue C-11); 1.740840 for a = d = 1;
+//!
+//! each seen on a Lambertian plane as `L_o = ρ/π·E`, with MIS (Lambert has a cosine sampler)
+//! and with light sampling alone (Minnaert k = 1 is Lambert without a sampler). One pixel of
+//! an orthographic camera looks at the point from 58° off the normal; its footprint is 10⁻⁴ wide.
+
+use prism::render::{self, RenderOptions};
+use prism::scene::{self, Scene};
+
+/// The scene: an E-spectrum plane y = 0 of albedo `rho` seen at the origin, `light` above it.
+fn scene(light: &str, material: &str, spp: u32) -> Scene {
+    let text = format!(
+        r#"
+[camera]
+type = "orthographic"
+position = [0, 5, 8]
+look_at = [0, 0, 0]
+view_width = 0.0001
+resolution = [1, 1]
+
+[render]
+spp = {spp}
+
+[materials.m]
+{material}
+
+[[objects]]
+shape = "plane"
+material = "m"
+
+[[lights]]
+{light}
+"#
+    );
+    scene::toml_format::parse("area.toml", &text, std::path::Path::new(".")).unwrap()
+}
+
+const LAMBERT: &str = "model = \"lambert\"\nalbedo = 0.8";
+const MINNAERT: &str = "model = \"minnaert\"\nalbedo = 0.8\nk = 1.0";
+
+/// Y of the one pixel.
+fn y(sc: &Scene) -> f64 {
+    render::render(sc, &RenderOptions::default()).unwrap().film.at(0, 0).y
+}
+
+fn check(light: &str, e: f64, spp: u32, tol: f64) {
+    for (name, m) in [("lambert (MIS)", LAMBERT), ("minnaert k=1 (light sampling)", MINNAERT)] {
+        let got = y(&scene(light, m, spp));
+        let want = 0.8 / std::f64::consts::PI * e;
+        eprintln!("{name}: L_o {got:.6} vs ρE/π {want:.6}: rel {:+.2e} at {spp} spp", got / want - 1.0);
+        assert!((got / want - 1.0).abs() < tol, "{name}: L_o {got} vs ρE/π {want} ({light})");
+    }
+}
+
+#[test]
+fn sphere_light_gives_pi_l_sin2_alpha() {
+    // centre 2 above the point, radius 0.5: sin α = 1/4; L = 3 (E spectrum: Y = 3)
+    let light = "type = \"area\"\nshape = \"sphere\"\ncenter = [0, 2, 0]\nradius = 0.5\nspectrum = \"E\"\nluminous_scale = 3.0";
+    check(light, std::f64::consts::PI * 3.0 / 16.0, 4096, 1e-4);
+    // a small, far sphere (the cone's small-angle branch): sin α = 0.01
+    let light = "type = \"area\"\nshape = \"sphere\"\ncenter = [0, 10, 0]\nradius = 0.1\nspectrum = \"E\"\nluminous_scale = 3.0";
+    check(light, std::f64::consts::PI * 3.0 * 1e-4, 256, 1e-4);
+}
+
+#[test]
+fn disk_light_gives_pi_l_r2_over_r2_plus_d2() {
+    // unit disk rotated to face −y, scaled to r = 0.7, 1.5 above the point
+    let light = "type = \"area\"\nshape = \"disk\"\nspectrum = \"E\"\nluminous_scale = 2.0\n\
+        transform = [{ scale = 0.7 }, { rotate = { axis = [1, 0, 0], angle = 90 } }, { translate = [0, 1.5, 0] }]";
+    let (r, d) = (0.7f64, 1.5f64);
+    check(light, std::f64::consts::PI * 2.0 * r * r / (r * r + d * d), 16384, 5e-4);
+}
+
+#[test]
+fn rectangle_light_gives_the_configuration_factor() {
+    let x: f64 = 1.0;
+    let q = 1.0 / (1.0 + x * x).sqrt();
+    let e = 4.0 * 2.0 * x * q * (x * q).atan() / 2.0 * 1.0;
+    assert!((e - 1.740840).abs() < 1e-6, "{e}");
+    let light = "type = \"area\"\nshape = \"rectangle\"\nspectrum = \"E\"\nluminous_scale = 1.0\n\
+        transform = [{ rotate = { axis = [1, 0, 0], angle = 90 } }, { translate = [0, 1, 0] }]";
+    check(light, e, 16384, 5e-4);
+    // facing up, the one-sided rectangle lights nothing below it; two-sided it does
+    let up = "type = \"area\"\nshape = \"rectangle\"\nspectrum = \"E\"\nluminous_scale = 1.0\n\
+        transform = [{ rotate = { axis = [1, 0, 0], angle = -90 } }, { translate = [0, 1, 0] }]";
+    assert_eq!(y(&scene(up, LAMBERT, 64)), 0.0);
+    check(&format!("{up}\ntwosided = true"), e, 16384, 5e-4);
+}
+
+#[test]
+fn furnace_white_lambert_reflects_the_environment() {
+    for (albedo, l) in [(1.0, 1.0), (1.0, 2.5), (0.5, 1.0)] {
+        let text = format!(
+            r#"
+[camera]
+position = [0, 0, 4]
+look_at = [0, 0, 0]
+fov = 30
+resolution = [16, 16]
+
+[render]
+spp = 1024
+
+[materials.white]
+model = "lambert"
+albedo = {albedo}
+
+[[objects]]
+shape = "sphere"
+center = [0, 0, 0]
+radius = 1
+material = "white"
+
+[[lights]]
+type = "environment"
+spectrum = "E"
+luminous_scale = {l}
+"#
+        );
+        let sc = scene::toml_format::parse("furnace.toml", &text, std::path::Path::new(".")).unwrap();
+        let out = render::render(&sc, &RenderOptions::default()).unwrap();
+        let mut covered = 0;
+        let mut worst: f64 = 0.0;
+        for (k, p) in out.film.xyz.iter().enumerate() {
+            if out.film.alpha[k] == 1.0 {
+                covered += 1;
+                worst = worst.max((p.y - albedo * l).abs() / l);
+                assert!((p.y - albedo * l).abs() < 1e-3 * l, "pixel {k}: Y {} vs ρL {}", p.y, albedo * l);
+            } else if out.film.alpha[k] == 0.0 {
+                assert!((p.y - l).abs() < 1e-6, "background {k}: Y {} vs L {l}", p.y);
+            }
+        }
+        assert!(covered > 50, "{covered}");
+        eprintln!("furnace ρ = {albedo}, L = {l}: worst |Y − ρL|/L = {worst:e} over {covered} pixels");
+    }
+}
