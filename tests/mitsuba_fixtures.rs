@@ -107,6 +107,25 @@ fn gaussian_include() {
     check("gaussian_include");
 }
 
+/// Area and environment lights (`render::direct`, MIS): rough copper under a rectangular area
+/// light over a diffuse floor, and under a constant environment. The references were rendered
+/// with `scalar_spectral` (llvm_ad_spectral aborts with an LLVM error on the machine that made
+/// them; `references.json`), 16384 and 4096 spp; prism renders 1024 spp, whose own noise is most
+/// of what is measured (seed-to-seed, Mitsuba's references differ by mean 0.054 and 0.041).
+fn check_sampled(name: &str) {
+    let s = compare(name, 1024, SpectralMode::Auto);
+    assert!(s.lit > 1000, "{name}: only {} lit pixels", s.lit);
+    assert!(s.mean <= MEAN_MAX && s.p99 <= P99_MAX, "{name}: {s}");
+}
+#[test]
+fn area_copper() {
+    check_sampled("area_copper");
+}
+#[test]
+fn const_copper() {
+    check_sampled("const_copper");
+}
+
 /// A mesh without vertex normals is smoothed with angle-weighted normals, as Mitsuba does: the
 /// torus with its normals stripped renders like the torus with its analytic normals.
 #[test]

@@ -276,13 +276,18 @@ fn integrators_direct_or_refused() {
     load_ok(&with(
         r#"<integrator type="direct"><integer name="emitter_samples" value="4"/><boolean name="hide_emitters" value="true"/></integrator>"#,
     ));
+    // path with any other max_depth renders direct lighting, with a note saying so
+    for d in ["", r#"<integer name="max_depth" value="1"/>"#, r#"<integer name="max_depth" value="5"/>"#] {
+        let l = load_ok(&with(&format!(r#"<integrator type="path">{d}</integrator>"#)));
+        assert!(
+            l.notes.iter().any(|n| n.contains("is rendered as direct lighting (prism is a local-illumination renderer")),
+            "{d}: {:?}",
+            l.notes
+        );
+    }
+    let l = load_ok(&with(r#"<integrator type="path"><integer name="max_depth" value="2"/></integrator>"#));
+    assert!(!l.notes.iter().any(|n| n.contains("rendered as direct lighting")), "{:?}", l.notes);
     for (i, want) in [
-        (r#"<integrator type="path"><integer name="max_depth" value="1"/></integrator>"#, "would be black"),
-        (r#"<integrator type="path"/>"#, "max_depth = -1 asks for indirect light"),
-        (
-            r#"<integrator type="path"><integer name="max_depth" value="5"/></integrator>"#,
-            "max_depth = 5 asks for indirect light",
-        ),
         (r#"<integrator type="volpath"/>"#, "integrator `volpath` is not supported"),
         ("", "the scene has no <integrator>"),
     ] {
@@ -309,8 +314,16 @@ fn ignored_parameters_and_located_errors() {
         ),
         (r#"<emitter type="spot"/>"#, "t.xml:6:1: <emitter type=\"spot\">: emitter `spot` is not supported"),
         (
-            r#"<shape type="sphere"><emitter type="area"/></shape>"#,
-            "t.xml:6:22: <shape type=\"sphere\">: area lights are not supported",
+            r#"<shape type="cube"><emitter type="area"/></shape>"#,
+            "t.xml:6:20: <emitter type=\"area\">: <shape type=\"cube\">: area lights on this shape are not supported",
+        ),
+        (
+            r#"<emitter type="area"/>"#,
+            "t.xml:6:1: <emitter type=\"area\">: an `area` emitter belongs inside a <shape>",
+        ),
+        (
+            r#"<emitter type="envmap"/>"#,
+            "t.xml:6:1: <emitter type=\"envmap\">: emitter `envmap` is not supported",
         ),
         (
             r#"<shape type="cylinder"/>"#,
@@ -545,6 +558,46 @@ fn meshes_without_normals_are_noted() {
     );
     let l = mitsuba::parse("t.xml", &scene("trin.obj"), &dir, &[]).unwrap();
     assert_eq!(normals_notes(&l), 0, "{:?}", l.notes);
-    assert!(l.notes.iter().any(|n| n.contains("no point or directional light")), "{:?}", l.notes);
+    assert!(l.notes.iter().any(|n| n.contains("the scene has no light")), "{:?}", l.notes);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `area` inside a rectangle, disk or sphere becomes an area light placed by the shape's
+/// to_world (Mitsuba's normal, one-sided, `flip_normals` reversing it) and is not an object;
+/// `constant` becomes the environment; a float radiance is D65 of that luminance.
+#[test]
+fn area_and_constant_emitters() {
+    use prism::scene::{EmitterShape, LightKind};
+    let l = load_ok(&wrap(
+        r#"<shape type="rectangle"><transform name="to_world"><scale x="0.5" y="2"/><rotate x="1" angle="90"/><translate y="3"/></transform>
+<emitter type="area"><rgb name="radiance" value="4"/></emitter></shape>
+<shape type="disk"><boolean name="flip_normals" value="true"/><emitter type="area"/></shape>
+<shape type="sphere"><point name="center" value="1, 2, 3"/><float name="radius" value="0.5"/><emitter type="area"/></shape>
+<emitter type="constant"><float name="radiance" value="2"/></emitter>"#,
+    ));
+    let sc = &l.scene;
+    assert!(sc.objects.is_empty(), "emitting shapes are lights, not objects");
+    assert_eq!(sc.lights.len(), 4, "top-level emitters first, then the shapes'");
+    let LightKind::Area { shape: EmitterShape::Rectangle { c, n, .. }, twosided: false } = sc.lights[1].kind
+    else {
+        panic!("{:?}", sc.lights[1].kind)
+    };
+    assert!(
+        (c - glam::DVec3::new(0.0, 3.0, 0.0)).length() < 1e-12 && (n - glam::DVec3::NEG_Y).length() < 1e-12,
+        "{c} {n}"
+    );
+    let LightKind::Area { shape, .. } = sc.lights[1].kind else { unreachable!() };
+    assert!((shape.area() - 4.0).abs() < 1e-12);
+    assert!(
+        (sc.lights[1].scale - 4.0).abs() < 8e-3,
+        "rgb 4 is D65 of luminance 4 (Mitsuba's normalisation, to 0.2%): {}",
+        sc.lights[1].scale
+    );
+    let LightKind::Area { shape: EmitterShape::Disk { n, .. }, .. } = sc.lights[2].kind else { panic!() };
+    assert!((n - glam::DVec3::NEG_Z).length() < 1e-12, "flip_normals: {n}");
+    assert!(
+        matches!(sc.lights[3].kind, LightKind::Area { shape: EmitterShape::Sphere { radius, .. }, .. } if radius == 0.5)
+    );
+    assert!(matches!(sc.lights[0].kind, LightKind::Environment));
+    assert!((sc.lights[0].scale - 2.0).abs() < 4e-3);
 }

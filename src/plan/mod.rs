@@ -102,6 +102,40 @@ pub fn delta_plan(scene: &Scene, brdf: &dyn crate::brdf::Brdf) -> Option<DeltaPl
     Some(DeltaPlan { factor: d.describe(), rendered: !lights.is_empty(), lights, reason })
 }
 
+/// A light with extent (area or environment): how direct lighting samples it.
+#[derive(Clone, Debug)]
+pub struct SampledLightPlan {
+    /// Index in the scene's lights.
+    pub light: usize,
+    /// What it is (`area rectangle, one-sided`, `constant environment`).
+    pub kind: String,
+    /// The light-sampling strategy and its pdf.
+    pub strategy: String,
+}
+
+impl SampledLightPlan {
+    /// The lights with extent of `scene`.
+    pub fn for_scene(scene: &Scene) -> Vec<SampledLightPlan> {
+        use crate::scene::LightKind;
+        let mut out = Vec::new();
+        for (i, l) in scene.lights.iter().enumerate() {
+            let (kind, strategy) = match l.kind {
+                LightKind::Area { shape, twosided } => (
+                    format!("area {}, {}", shape.name(), if twosided { "two-sided" } else { "one-sided" }),
+                    shape.strategy().to_string(),
+                ),
+                LightKind::Environment => (
+                    "constant environment".to_string(),
+                    "cosine lobe about the shading normal, pdf cosθ/π".to_string(),
+                ),
+                _ => continue,
+            };
+            out.push(SampledLightPlan { light: i, kind, strategy });
+        }
+        out
+    }
+}
+
 /// One material.
 #[derive(Clone, Debug)]
 pub struct MaterialPlan {
@@ -150,6 +184,11 @@ pub struct Plan {
     pub sweep_per_wavelength_evaluations: u64,
     /// `rgb`, `rgb:point`: what every spectral input is reduced to, by which of Mitsuba 3's rules.
     pub rgb: Option<rgb::RgbPlan>,
+    /// Lights with extent (area, environment): how each is sampled (empty without them).
+    pub sampled_lights: Vec<SampledLightPlan>,
+    /// Per material, with lights with extent: its BRDF sampler, `None` for light sampling
+    /// alone (empty without such lights).
+    pub brdf_sampling: Vec<Option<String>>,
     /// FNV-1a 64 of the canonical JSON description (hex).
     pub hash: String,
 }
@@ -193,8 +232,14 @@ impl Plan {
                 SpectralMode::Rgb { point_samples } => Some(rgb::RgbPlan::new(scene, point_samples)),
                 _ => None,
             },
+            sampled_lights: SampledLightPlan::for_scene(scene),
+            brdf_sampling: Vec::new(),
             hash: String::new(),
         };
+        if !plan.sampled_lights.is_empty() {
+            plan.brdf_sampling =
+                scene.materials.iter().map(|m| m.brdf.sampler().map(|b| b.describe())).collect();
+        }
         plan.hash = format!("{:016x}", fnv1a(print::to_json(&plan, false).to_string().as_bytes()));
         plan
     }

@@ -47,6 +47,15 @@ pub fn to_json(p: &Plan, with_hash: bool) -> Value {
         "table_tolerance_xyz": p.table_tolerance,
         "quadrature_target_delta_e00": p.quadrature_target_de,
     });
+    if !p.sampled_lights.is_empty() {
+        v["sampled_lights"] = json!(
+            p.sampled_lights
+                .iter()
+                .map(|l| json!({"light": l.light, "kind": l.kind, "strategy": l.strategy}))
+                .collect::<Vec<_>>()
+        );
+        v["brdf_sampling"] = json!(p.brdf_sampling);
+    }
     if let Some(r) = &p.rgb {
         v["rgb"] = json!({"mode": super::rgb::RgbPlan::describe_mode(r.point), "reductions": r.notes});
     }
@@ -113,6 +122,7 @@ pub fn to_text(p: &Plan) -> String {
     if !p.ambient_light {
         let _ = writeln!(s, "ambient: none (the ambient pass is skipped)");
     }
+    sampled_text(p, &mut s);
     let pairs = p.shadows.iter().flatten().count();
     let needed = p.shadows.iter().flatten().filter(|b| **b).count();
     let _ = writeln!(
@@ -156,4 +166,37 @@ pub fn to_text(p: &Plan) -> String {
         }
     }
     s
+}
+
+/// The lights with extent and the materials' BRDF sampling (nothing without such lights).
+fn sampled_text(p: &Plan, s: &mut String) {
+    if p.sampled_lights.is_empty() {
+        return;
+    }
+    let spectral = match p.mode {
+        SpectralMode::Auto => "the light's spectrum factors out of the spatial integral: each sample reuses the per-term XYZ constants and tables of its light shape above (noise-free in λ; only directions are Monte Carlo)".to_string(),
+        SpectralMode::Rgb { .. } => "each sample is shaded at the three lanes".to_string(),
+        mode => format!("each sample is shaded per wavelength ({mode})"),
+    };
+    let _ = writeln!(
+        s,
+        "lights with extent: direct lighting, one bounce, MIS (power heuristic): one light sample per light and one BRDF sample per pixel sample; {spectral}"
+    );
+    for l in &p.sampled_lights {
+        let _ = writeln!(
+            s,
+            "  light {} ({}): {}; precomputed: the XYZ of its radiance (1 nm sum) for camera rays",
+            l.light, l.kind, l.strategy
+        );
+    }
+    for (m, b) in p.materials.iter().zip(&p.brdf_sampling) {
+        match b {
+            Some(b) => {
+                let _ = writeln!(s, "  {} ({}): BRDF sampling {b}", m.name, m.model);
+            }
+            None => {
+                let _ = writeln!(s, "  {} ({}): no BRDF sampler, light sampling alone", m.name, m.model);
+            }
+        }
+    }
 }

@@ -44,6 +44,9 @@ FIXTURES = {
     "plastic": 8192,
     "shapes_transforms": 16384,
     "gaussian_include": 65536,
+    # area and environment lights (scalar_spectral: llvm_ad_spectral aborts on the build machine)
+    "area_copper": 16384,
+    "const_copper": 4096,
 }
 
 # ---- the project's image metric (conventions §5), in numpy + colour-science ----

@@ -46,7 +46,7 @@ pub fn build(doc: &Doc, source: &str) -> Result<(Scene, Notes), InputError> {
                 .err("the scene has no <integrator> (Mitsuba 3.9 refuses to render it too)")
                 .with_hint("prism renders direct light only: add <integrator type=\"direct\"/>"));
         }
-        [(_, i)] => integrator(doc, *i)?,
+        [(_, i)] => integrator(doc, *i, &mut notes)?,
         [_, (p, _), ..] => return Err(p.loc.err("more than one <integrator>")),
     }
 
@@ -64,7 +64,10 @@ pub fn build(doc: &Doc, source: &str) -> Result<(Scene, Notes), InputError> {
     }
     let mut objects = Vec::new();
     for (_, s) in root.children("shape") {
-        objects.push(shapes::shape(doc, s, &mut mats, &mut notes, &mut tables)?);
+        match shapes::shape(doc, s, &mut mats, &mut notes, &mut tables)? {
+            shapes::ShapeOut::Object(o) => objects.push(o),
+            shapes::ShapeOut::Light(l) => lights.push(l),
+        }
     }
     // named spectra/textures at the top level are only there to be referenced
     root.children("spectrum");
@@ -76,7 +79,7 @@ pub fn build(doc: &Doc, source: &str) -> Result<(Scene, Notes), InputError> {
     }
     root.finish()?;
     if lights.is_empty() {
-        notes.push("the scene has no point or directional light: the image is black".into());
+        notes.push("the scene has no light: the image is black".into());
     }
     Ok((
         Scene {
@@ -304,32 +307,23 @@ fn film_settings(doc: &Doc, idx: usize) -> Result<(u32, u32, Filter), InputError
 const IGNORE_INTEGRATOR: &[&str] =
     &["hide_emitters", "emitter_samples", "bsdf_samples", "shading_samples", "rr_depth"];
 
-fn integrator(doc: &Doc, idx: usize) -> Result<(), InputError> {
+fn integrator(doc: &Doc, idx: usize, notes: &mut Notes) -> Result<(), InputError> {
     let mut o = Obj::new(doc, idx);
     match o.plugin() {
         "direct" => {}
         "path" => {
             let d = o.int("max_depth", -1)?;
-            match d {
-                2 => {}
-                1 => {
-                    return Err(o.err("max_depth = 1 renders only emitters seen directly; point and directional lights are invisible, so the image would be black")
-                        .with_hint("use max_depth = 2 (direct light) or the `direct` integrator"));
-                }
-                0 => return Err(o.err("max_depth = 0 renders nothing")),
-                _ => {
-                    return Err(o
-                        .err(format!("max_depth = {d} asks for indirect light, which prism does not render"))
-                        .with_hint(
-                            "prism renders direct light only: use max_depth = 2 or the `direct` integrator",
-                        ));
-                }
+            if d != 2 {
+                notes.push(format!(
+                    "{}: path with max_depth = {d} is rendered as direct lighting (prism is a local-illumination renderer: one bounce, no interreflection)",
+                    o.what()
+                ));
             }
         }
         other => {
             return Err(o
                 .err(format!("integrator `{other}` is not supported"))
-                .with_hint("prism renders direct light: use `direct`, or `path` with max_depth = 2"));
+                .with_hint("prism renders direct light: use `direct` or `path`"));
         }
     }
     o.ignore(IGNORE_INTEGRATOR);
@@ -343,10 +337,16 @@ fn emitter(doc: &Doc, idx: usize, notes: &mut Notes) -> Result<Option<Light>, In
     let (name, prop) = match kind {
         "point" => ("intensity", "position"),
         "directional" => ("irradiance", "direction"),
+        "constant" => return super::emitters::constant(doc, idx, notes),
+        "area" => {
+            return Err(o
+                .err("an `area` emitter belongs inside a <shape>")
+                .with_hint("put it in the <shape> that emits"));
+        }
         other => {
             return Err(o
                 .err(format!("emitter `{other}` is not supported"))
-                .with_hint("prism renders point and directional lights"));
+                .with_hint("prism renders point, directional, area (in a shape) and constant emitters"));
         }
     };
     let to_world = o.transform_opt("to_world")?;

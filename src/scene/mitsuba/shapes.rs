@@ -57,6 +57,15 @@ impl Materials {
 
 const IGNORE_SHAPE: &[&str] = &["silhouette_sampling_weight", "flip_tex_coords", "mesh_attributes"];
 
+/// What a `<shape>` becomes: an object, or (with an `area` emitter inside) an area light.
+#[derive(Debug)]
+pub enum ShapeOut {
+    /// A surface of the scene.
+    Object(Object),
+    /// An area light (its BSDF is not rendered: prism's emitters only emit).
+    Light(crate::scene::Light),
+}
+
 /// One `<shape>`.
 pub fn shape(
     doc: &Doc,
@@ -64,7 +73,7 @@ pub fn shape(
     mats: &mut Materials,
     notes: &mut Notes,
     tables: &mut Vec<String>,
-) -> Result<Object, InputError> {
+) -> Result<ShapeOut, InputError> {
     let mut o = Obj::new(doc, idx);
     let to_world = o.transform_opt("to_world")?.unwrap_or(DMat4::IDENTITY);
     if !to_world.is_finite() || to_world.determinant().abs() < 1e-300 {
@@ -119,11 +128,12 @@ pub fn shape(
                 .with_hint("prism reads sphere, rectangle, disk, cube, obj and ply"));
         }
     };
-    if let Some((p, _)) = o.children("emitter").first() {
-        return Err(p
-            .loc
-            .err(format!("{}: area lights are not supported", o.what()))
-            .with_hint("prism renders point and directional lights"));
+    if let Some((_, e)) = o.children("emitter").first().copied() {
+        o.children("bsdf");
+        let what = o.what();
+        o.finish()?;
+        let light = super::emitters::area(doc, e, &what, &shape, to_world, flip_normals)?;
+        return Ok(ShapeOut::Light(light));
     }
     let bsdfs = o.children("bsdf");
     let material = match bsdfs.as_slice() {
@@ -132,7 +142,14 @@ pub fn shape(
         [_, (p, _), ..] => return Err(p.loc.err(format!("{}: more than one BSDF", o.what()))),
     };
     o.finish()?;
-    Ok(Object { shape, transform: to_world, material, shading: None, segments: None, flip_normals })
+    Ok(ShapeOut::Object(Object {
+        shape,
+        transform: to_world,
+        material,
+        shading: None,
+        segments: None,
+        flip_normals,
+    }))
 }
 
 /// Whether a mesh file stores per-vertex normals: an OBJ with `vn` lines, a PLY whose vertex
