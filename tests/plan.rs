@@ -506,3 +506,68 @@ fn htsg_plan_names_the_path_of_each_of_its_three_terms() {
     );
     assert!(d2.some_not_rendered(sc2.lights.len()) && !d.some_not_rendered(0));
 }
+
+/// With lights that have extent the plan names each light's sampling strategy and each
+/// material's BRDF sampler, or light sampling alone for a model without one; without them the
+/// plan (and its hash) has neither.
+#[test]
+fn plan_lists_light_sampling_strategies() {
+    let text = r#"
+[camera]
+position = [0, 1, 5]
+look_at = [0, 0, 0]
+resolution = [8, 8]
+
+[materials.cu]
+model = "cook-torrance"
+fresnel = "conductor"
+metal = "Cu"
+alpha = 0.2
+
+[materials.w]
+model = "ward"
+
+[[objects]]
+shape = "sphere"
+center = [0, 0, 0]
+radius = 1
+material = "cu"
+
+[[objects]]
+shape = "plane"
+point = [0, -1, 0]
+material = "w"
+
+[[lights]]
+type = "area"
+shape = "sphere"
+center = [0, 3, 0]
+radius = 0.5
+luminous_scale = 5
+
+[[lights]]
+type = "environment"
+luminous_scale = 0.2
+"#;
+    let sc = scene::toml_format::parse("s.toml", text, std::path::Path::new(".")).unwrap();
+    let plan = Plan::build(&sc);
+    let t = prism::plan::print::to_text(&plan);
+    for want in [
+        "light 0 (area sphere, one-sided): uniform in the subtended cone (solid angle)",
+        "light 1 (constant environment): cosine lobe about the shading normal",
+        "cu (cook-torrance): BRDF sampling beckmann D·cos (α 0.2)",
+        "w (ward): no BRDF sampler, light sampling alone",
+        "the light's spectrum factors out of the spatial integral",
+    ] {
+        assert!(t.contains(want), "missing `{want}` in\n{t}");
+    }
+    let j = prism::plan::print::to_json(&plan, false);
+    assert_eq!(j["sampled_lights"].as_array().unwrap().len(), 2);
+    assert!(j["brdf_sampling"][1].is_null());
+    // a point-light scene's plan has no such keys (its hash is unchanged)
+    let point = text.split("[[lights]]").next().unwrap().to_string()
+        + "[[lights]]\ntype = \"point\"\nposition = [0, 3, 0]\nintensity_scale = 1\n";
+    let sc = scene::toml_format::parse("s.toml", &point, std::path::Path::new(".")).unwrap();
+    let j = prism::plan::print::to_json(&Plan::build(&sc), false);
+    assert!(j.get("sampled_lights").is_none() && j.get("brdf_sampling").is_none());
+}

@@ -143,3 +143,74 @@ luminous_scale = {l}
         eprintln!("furnace ρ = {albedo}, L = {l}: worst |Y − ρL|/L = {worst:e} over {covered} pixels");
     }
 }
+
+/// Spectrally exact: with the same directional samples, `auto` (the light's spectrum factored
+/// out: the plan's XYZ constants and conductor-Fresnel tables) equals the `grid:1` target (every
+/// 1 nm wavelength per sample) to the tables' tolerance, under an area light and an environment.
+#[test]
+fn auto_equals_grid_1_under_lights_with_extent() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/area.toml");
+    let mut sc = scene::toml_format::load(&path).unwrap();
+    sc.camera.width = 32;
+    sc.camera.height = 18;
+    sc.settings.spp = 4;
+    let run = |mode: &str| {
+        let mut s = sc.clone();
+        s.settings.spectral = prism::scene::SpectralMode::parse(mode).unwrap();
+        render::render(&s, &RenderOptions::default()).unwrap().film
+    };
+    let (a, g) = (run("auto"), run("grid:1"));
+    let peak = g.xyz.iter().map(|p| p.y).fold(0.0, f64::max);
+    let worst = a.xyz.iter().zip(&g.xyz).map(|(x, y)| (*x - *y).abs().max_element()).fold(0.0, f64::max);
+    eprintln!("auto vs grid:1: max |ΔXYZ| {worst:e} (peak Y {peak})");
+    assert!(peak > 0.1 && worst <= 1e-5 * peak.max(1.0), "max |ΔXYZ| {worst} vs peak Y {peak}");
+}
+
+/// Bad area and environment lights are one located error each.
+#[test]
+fn bad_lights_with_extent_are_located_errors() {
+    let base = "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nresolution = [4, 4]\n\n[materials.m]\nmodel = \"lambert\"\n\n[[lights]]\n";
+    for (light, want) in [
+        ("type = \"area\"\nluminous_scale = 1", "an area light needs `shape`"),
+        (
+            "type = \"area\"\nshape = \"disc\"\nluminous_scale = 1",
+            "unknown area light shape `disc` (did you mean `disk`?)",
+        ),
+        (
+            "type = \"area\"\nshape = \"sphere\"\ncenter = [0, 0, 0]\nluminous_scale = 1",
+            "an area sphere needs `center` and `radius`",
+        ),
+        (
+            "type = \"area\"\nshape = \"sphere\"\ncenter = [0, 0, 0]\nradius = 0\nluminous_scale = 1",
+            "finite radius > 0",
+        ),
+        ("type = \"area\"\nshape = \"disk\"\nradius = 1\nluminous_scale = 1", "`radius` is for area spheres"),
+        (
+            "type = \"area\"\nshape = \"rectangle\"\nintensity_scale = 1",
+            "an area light takes `radiance_scale`, `power_w` or `luminous_scale`",
+        ),
+        (
+            "type = \"area\"\nshape = \"rectangle\"\ntransform = [{ scale = [1, 0, 1] }]\nluminous_scale = 1",
+            "transform `scale` has a non-finite or invalid value",
+        ),
+        (
+            "type = \"area\"\nshape = \"rectangle\"\nposition = [0, 1, 0]\nluminous_scale = 1",
+            "`position` is for point and directional lights",
+        ),
+        (
+            "type = \"environment\"\npower_w = 1",
+            "an environment light takes `radiance_scale` or `luminous_scale`",
+        ),
+        ("type = \"environment\"\nshape = \"sphere\"\nluminous_scale = 1", "`shape` is for area lights"),
+        (
+            "type = \"point\"\nposition = [0, 1, 0]\ntwosided = true\nintensity_scale = 1",
+            "`twosided` is for area lights",
+        ),
+        ("type = \"point\"\nposition = [0, 1, 0]\nradiance_scale = 1", "a point light takes"),
+    ] {
+        let e = scene::toml_format::parse("l.toml", &format!("{base}{light}\n"), std::path::Path::new("."))
+            .expect_err(light)
+            .to_string();
+        assert!(e.contains(want) && e.starts_with("l.toml:"), "{light}:\n got {e}\nwant {want}");
+    }
+}
