@@ -99,6 +99,11 @@ pub fn delta_plan(scene: &Scene, brdf: &dyn crate::brdf::Brdf) -> Option<DeltaPl
     } else {
         format!("rendered for lights {lights:?}: {SEEN}; for the others {NOT}")
     };
+    let reason = if scene.lights.iter().any(|l| l.kind.is_sampled()) {
+        format!("{reason}; area and environment lights: the delta lobe is not sampled (not rendered)")
+    } else {
+        reason
+    };
     Some(DeltaPlan { factor: d.describe(), rendered: !lights.is_empty(), lights, reason })
 }
 

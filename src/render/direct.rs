@@ -14,7 +14,8 @@
 //! (`auto`: the plan's precomputed constants and tables, noise-free in λ). The geometric
 //! weight goes through [`LitLight::g`] exactly as a point light's `scale cosθ_i / d²` does.
 //!
-//! Emitters are not occluders (they do not block shadow rays or each other); camera rays see
+//! What a camera ray sees of an emitter is the exact XYZ of its radiance (the 1 nm sum) in
+//! every spectral mode. Emitters are not occluders (they do not block shadow rays or each other); camera rays see
 //! an area light's front (both sides when `twosided`) and the environment where they miss.
 
 use glam::{DVec3, Vec3};

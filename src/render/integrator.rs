@@ -295,7 +295,9 @@ impl<'a> Context<'a> {
 
     /// Spectral radiance L(λ) [W m⁻² sr⁻¹ nm⁻¹] of sample `s` of pixel (px, py) at the given
     /// wavelengths, through the same geometry, shadow and lighting path as [`Context::sample`]
-    /// for `phong` surfaces (for validation against closed forms). `None` when the ray misses.
+    /// for `phong` surfaces (for validation against closed forms), with point and directional
+    /// lights only (lights with extent are Monte Carlo: `render::direct`). `None` when the ray
+    /// misses.
     pub fn spectral_radiance(&self, px: u32, py: u32, s: u32, lambda: &[f32]) -> Option<Vec<f64>> {
         let mut counters = Counters::default();
         let (_, ray, _) = self.camera_ray(px, py, s);
