@@ -8,8 +8,9 @@
 //!
 //! # Degenerate triangles
 //! [`TriangleMesh::new`] **skips and counts** triangles that cannot be shaded: zero area, a vertex
-//! that is not finite, or (when the mesh has vertex normals) a vertex normal that is NaN, infinite
-//! or zero. An index past the end of the vertex list is an **error** naming the triangle.
+//! that is not finite or lies beyond [`MAX_COORDINATE`], or (when the mesh has vertex normals) a
+//! vertex normal that is NaN, infinite or zero. An index past the end of the vertex list is an
+//! **error** naming the triangle.
 
 use glam::{DVec3, Vec2, Vec3};
 
@@ -52,6 +53,17 @@ pub fn centroid(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {
     ((p0.as_dvec3() + p1.as_dvec3() + p2.as_dvec3()) / 3.0).as_vec3()
 }
 
+/// The largest |x|, |y| or |z| a kept vertex may have (world units). Beyond it f32 arithmetic
+/// on the triangle overflows: the BVH's surface areas are products of two extents (the obvhs
+/// build indexes out of bounds once they reach f32::MAX ≈ 3.4e38, i.e. extents ≈ 1e19), and the
+/// watertight ray–triangle test (Woop, Benthin & Wald 2013) multiplies three coordinates
+/// (∛3.4e38 ≈ 7e12). At 1e12 an f32 coordinate's spacing is already 2¹⁶ units.
+pub const MAX_COORDINATE: f32 = 1e12;
+
+fn good_position(p: Vec3) -> bool {
+    p.is_finite() && p.abs().max_element() <= MAX_COORDINATE
+}
+
 fn good_normal(n: Vec3) -> bool {
     n.is_finite() && n.length_squared() > 0.0
 }
@@ -92,7 +104,7 @@ impl TriangleMesh {
             let [a, b, c] = tri.map(|i| positions[i as usize]);
             let normals_ok =
                 normals.as_ref().is_none_or(|ns| tri.iter().all(|&i| good_normal(ns[i as usize])));
-            if face_normal(a, b, c).is_some() && normals_ok {
+            if face_normal(a, b, c).is_some() && normals_ok && [a, b, c].into_iter().all(good_position) {
                 indices.push(tri);
             } else {
                 skipped += 1;

@@ -42,7 +42,7 @@ mod world;
 pub use frame::Frame;
 pub use hit::Hit;
 pub use interp::{barycentric, interpolate, perspective_correct};
-pub use mesh::{TriangleMesh, centroid, face_normal};
+pub use mesh::{MAX_COORDINATE, TriangleMesh, centroid, face_normal};
 pub use obj::{load_obj, parse_obj};
 pub use ply::{load_ply, parse_ply};
 pub use ray::{MACHINE_EPSILON, Ray, SHADOW_EPSILON, gamma, offset_ray_origin, spawn_ray, spawn_ray_to};
