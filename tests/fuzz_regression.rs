@@ -31,3 +31,16 @@ fn triangles_beyond_the_coordinate_limit_are_skipped_and_the_bvh_builds() {
     let w = World::new(vec![Shape::Mesh(m)]);
     assert!(w.intersect(&Ray::new(Vec3::new(0.0, 0.0, -1.0), Vec3::Z)).is_some());
 }
+
+/// ply_mesh found a header with two `vertex` elements, the first with normals and the second
+/// without: reading the second vertex's normal unwrapped a missing property index (a panic).
+/// A second `vertex` element is now an error.
+#[test]
+fn a_ply_with_two_vertex_elements_is_an_error() {
+    let ply =
+        b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+                property float nx\nproperty float ny\nproperty float nz\nelement vertex 1\nproperty float x\n\
+                property float y\nproperty float z\nend_header\n0 0 0 0 0 1\n1 0 0\n";
+    let e = prism::geometry::parse_ply("two.ply", ply).unwrap_err().to_string();
+    assert_eq!(e, "two.ply: the header declares `element vertex` twice");
+}

@@ -323,6 +323,13 @@ fn read_body(file: &str, elements: &[Element], src: &mut dyn Body) -> Result<Tri
             .iter()
             .position(|p| p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index"));
         if is_vertex {
+            if have_vertices {
+                // the vertex list is one element; a second would need its own normals and uvs
+                return Err(InputError::new(
+                    Location::file(file),
+                    "the header declares `element vertex` twice",
+                ));
+            }
             if xyz.iter().any(Option::is_none) {
                 return Err(InputError::new(
                     Location::file(file),
