@@ -1,6 +1,8 @@
 //! Inputs the fuzz runs (and hand-made hostile inputs written beside them) found to crash or
 //! hang a reader, each as a test of its fix.
 
+use std::path::Path;
+
 use glam::Vec3;
 use prism::geometry::{MAX_COORDINATE, Ray, Shape, TriangleMesh, World};
 
@@ -30,6 +32,49 @@ fn triangles_beyond_the_coordinate_limit_are_skipped_and_the_bvh_builds() {
     assert_eq!((m.triangle_count(), m.degenerate_skipped), (1, 0));
     let w = World::new(vec![Shape::Mesh(m)]);
     assert!(w.intersect(&Ray::new(Vec3::new(0.0, 0.0, -1.0), Vec3::Z)).is_some());
+}
+
+fn mitsuba(text: &str) -> Result<prism::scene::mitsuba::Loaded, prism::InputError> {
+    prism::scene::mitsuba::parse("big.xml", text, Path::new("/nonexistent"), &[])
+}
+
+/// Hand-made hostile inputs (written beside the fuzz runs) showed the Mitsuba reader O(n²) in the
+/// number of elements: every element's line:column was found by rescanning the text from its
+/// start, and every property was checked against all earlier ones of its element. 100 000
+/// unnamed objects (or properties) took 110 s (144 s); now a fraction of a second, so this
+/// test would hang, not pass, if either came back.
+#[test]
+fn the_mitsuba_reader_is_linear_in_the_number_of_elements() {
+    let n = 100_000;
+    let objects = "<bsdf type=\"diffuse\"/>".repeat(n);
+    let e = mitsuba(&format!("<scene version=\"3.0.0\">{objects}</scene>")).unwrap_err();
+    assert!(e.to_string().contains("has no <sensor>"), "{e}");
+    let props: String = (0..n).map(|i| format!("<integer name=\"x{i}\" value=\"1\"/>")).collect();
+    let text = format!("<scene version=\"3.0.0\"><integrator type=\"direct\">{props}</integrator></scene>");
+    assert!(mitsuba(&text).is_err());
+    // the "given twice" check still works, and locates both
+    let twice = "<scene version=\"3.0.0\">\n<integrator type=\"direct\">\n<integer name=\"a\" value=\"1\"/>\n\
+                 <integer name=\"b\" value=\"1\"/>  <integer name=\"a\" value=\"2\"/></integrator></scene>";
+    let e = mitsuba(twice).unwrap_err().to_string();
+    assert!(e.starts_with("big.xml:4:") && e.contains("`a` is given twice") && e.contains("line 3:1"), "{e}");
+}
+
+/// Nesting is bounded: 100 000 nested elements were read by recursion until the stack
+/// overflowed (at about 4 000 on a test thread's 2 MiB); now an error at the 101st level.
+#[test]
+fn deeply_nested_mitsuba_elements_are_an_error_not_a_stack_overflow() {
+    let nested = |n: usize| {
+        format!(
+            "<scene version=\"3.0.0\">{}{}</scene>",
+            "<bsdf type=\"twosided\">".repeat(n),
+            "</bsdf>".repeat(n)
+        )
+    };
+    let e = mitsuba(&nested(100_000)).unwrap_err().to_string();
+    assert_eq!(e, format!("big.xml:1:{}: elements nested deeper than 100 levels", 23 + 22 * 99 + 1));
+    // 99 levels inside <scene> are read (and the scene is then refused for what it lacks)
+    let e = mitsuba(&nested(99)).unwrap_err().to_string();
+    assert!(e.contains("has no <sensor>"), "{e}");
 }
 
 /// ply_mesh found a header with two `vertex` elements, the first with normals and the second

@@ -22,6 +22,7 @@ pub mod props;
 pub mod shapes;
 pub mod spectra;
 pub mod text;
+mod text_pos;
 pub mod xml;
 
 use std::path::Path;

@@ -21,6 +21,7 @@
 //!   an error; unknown tags and attributes are errors naming the tag and line:column.
 
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -30,6 +31,7 @@ use super::text::{
     Attrs, Params, camel_to_underscore, numbers, parse_f64, parse_version, spd_file, spectrum_text,
     transform_step, xyz,
 };
+use super::text_pos::TextIndex;
 use crate::error::{Error, InputError, Location};
 
 /// Where something is in the input.
@@ -145,6 +147,10 @@ impl Doc {
     }
 }
 
+/// Maximum element nesting (a real scene nests about six deep: scene, shape, bsdf, nested bsdf,
+/// texture, property).
+const MAX_NESTING: usize = 100;
+
 /// Maximum `<include>` depth (Mitsuba's default).
 const MAX_INCLUDE_DEPTH: usize = 15;
 
@@ -169,6 +175,8 @@ pub fn parse(file: &str, text: &str, base: &Path, defines: &[(String, String)]) 
     let mut p = Parser {
         params,
         doc: Doc { nodes: Vec::new(), ids: HashMap::new(), search: Vec::new(), base: base.into() },
+        prop_index: HashMap::new(),
+        nesting: 0,
     };
     p.file(file, text, base, None, 0)?;
     resolve_refs(&mut p.doc)?;
@@ -184,6 +192,11 @@ pub fn parse(file: &str, text: &str, base: &Path, defines: &[(String, String)]) 
 struct Parser {
     params: Params,
     doc: Doc,
+    /// `(node, property name)` → index in the node's `props`: the "given twice" check in O(1),
+    /// not a scan of the node's properties (which made n unnamed objects O(n²)).
+    prop_index: HashMap<(usize, String), usize>,
+    /// Elements open around the one being read.
+    nesting: usize,
 }
 
 const OBJECT_TAGS: &[&str] = &[
@@ -242,9 +255,10 @@ impl Parser {
         })?;
         let file: Arc<str> = name.into();
         let root = xml.root_element();
+        let index = TextIndex::new(text);
         let loc_of = |pos: usize| {
-            let p = xml.text_pos_at(pos);
-            Loc { file: file.clone(), line: p.row as usize, col: p.col as usize }
+            let (line, col) = index.pos(pos);
+            Loc { file: file.clone(), line, col }
         };
         let rloc = loc_of(root.range().start);
         let version = root.attribute("version").ok_or_else(|| {
@@ -303,16 +317,43 @@ impl Parser {
     }
 
     fn add_prop(&mut self, parent: usize, name: String, value: Value, loc: Loc) -> Result<(), InputError> {
-        if let Some(prev) = self.doc.nodes[parent].props.iter().find(|p| p.name == name) {
-            return Err(loc
-                .err(format!("property `{name}` is given twice"))
-                .with_hint(format!("the first is at line {}:{}", prev.loc.line, prev.loc.col)));
+        let props = &mut self.doc.nodes[parent].props;
+        match self.prop_index.entry((parent, name)) {
+            Entry::Occupied(e) => {
+                let prev = &props[*e.get()];
+                Err(loc
+                    .err(format!("property `{}` is given twice", prev.name))
+                    .with_hint(format!("the first is at line {}:{}", prev.loc.line, prev.loc.col)))
+            }
+            Entry::Vacant(e) => {
+                let name = e.key().1.clone();
+                e.insert(props.len());
+                props.push(Prop { name, value, loc });
+                Ok(())
+            }
         }
-        self.doc.nodes[parent].props.push(Prop { name, value, loc });
-        Ok(())
     }
 
+    /// One element and everything inside it, at most [`MAX_NESTING`] elements deep (counted
+    /// across includes): the reader recurses per level, and a thread's stack is finite.
     fn element(
+        &mut self,
+        el: roxmltree::Node,
+        parent: Option<usize>,
+        counter: &mut usize,
+        ctx: &FileCtx,
+    ) -> Result<(), InputError> {
+        if self.nesting >= MAX_NESTING {
+            return Err((ctx.loc_of)(el.range().start)
+                .err(format!("elements nested deeper than {MAX_NESTING} levels")));
+        }
+        self.nesting += 1;
+        let r = self.element_at(el, parent, counter, ctx);
+        self.nesting -= 1;
+        r
+    }
+
+    fn element_at(
         &mut self,
         el: roxmltree::Node,
         parent: Option<usize>,
