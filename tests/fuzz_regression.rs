@@ -89,3 +89,25 @@ fn a_ply_with_two_vertex_elements_is_an_error() {
     let e = prism::geometry::parse_ply("two.ply", ply).unwrap_err().to_string();
     assert_eq!(e, "two.ply: the header declares `element vertex` twice");
 }
+
+/// ply_mesh found `element x 66666666662` with no properties: the reader looped over 6.7e10
+/// instances that hold no data (a hang). Such an element is now skipped, in both encodings.
+#[test]
+fn a_ply_element_without_properties_is_skipped_whatever_its_count() {
+    for format in ["ascii", "binary_little_endian"] {
+        let mut ply = format!(
+            "ply\nformat {format} 1.0\nelement junk 18446744073709551615\nelement vertex 3\n\
+             property float x\nproperty float y\nproperty float z\nend_header\n"
+        )
+        .into_bytes();
+        if format == "ascii" {
+            ply.extend_from_slice(b"0 0 0\n1 0 0\n0 1 0\n");
+        } else {
+            for v in [0f32, 0., 0., 1., 0., 0., 0., 1., 0.] {
+                ply.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        let m = prism::geometry::parse_ply("junk.ply", &ply).unwrap();
+        assert_eq!(m.positions, vec![Vec3::ZERO, Vec3::X, Vec3::Y], "{format}");
+    }
+}

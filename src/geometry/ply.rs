@@ -351,6 +351,11 @@ fn read_body(file: &str, elements: &[Element], src: &mut dyn Body) -> Result<Tri
                 "the `face` element has no `vertex_indices` list",
             ));
         }
+        if el.props.is_empty() {
+            // instances without properties hold no data: `element x 66666666662` read nothing
+            // that many times (a hang)
+            continue;
+        }
         let mut vals = vec![0f64; el.props.len()];
         let mut poly: Vec<i64> = Vec::new();
         for k in 0..el.count {
