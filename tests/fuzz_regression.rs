@@ -1,10 +1,68 @@
-//! Inputs the fuzz runs (and hand-made hostile inputs written beside them) found to crash or
-//! hang a reader, each as a test of its fix.
+//! Replays the committed fuzz corpus (`tests/fuzz_corpus/<target>/`) through the fuzz
+//! harness (`fuzz/harness/mod.rs`, the same functions the cargo-fuzz targets call), without
+//! the fuzzer: every input must return (an error is fine), never panic. The corpus holds a few
+//! dozen minimised inputs per target, including every input that once crashed or hung.
+//!
+//! Below the replay, each finding of the fuzz runs (and of the hand-made hostile inputs written
+//! beside them) as a test of its fix.
+
+#[path = "../fuzz/harness/mod.rs"]
+mod harness;
 
 use std::path::Path;
 
 use glam::Vec3;
 use prism::geometry::{MAX_COORDINATE, Ray, Shape, TriangleMesh, World};
+
+fn replay(target: &str) {
+    let f = harness::TARGETS.iter().find(|(name, _)| *name == target).expect("a harness target").1;
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_corpus").join(target);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 10, "{}: only {} corpus files", dir.display(), files.len());
+    for p in &files {
+        let data = std::fs::read(p).unwrap();
+        let r = std::panic::catch_unwind(|| f(&data));
+        assert!(r.is_ok(), "{target}: {} panicked", p.display());
+    }
+}
+
+#[test]
+fn toml_scene_corpus() {
+    replay("toml_scene");
+}
+
+#[test]
+fn mitsuba_xml_corpus() {
+    replay("mitsuba_xml");
+}
+
+#[test]
+fn obj_mesh_corpus() {
+    replay("obj_mesh");
+}
+
+#[test]
+fn ply_mesh_corpus() {
+    replay("ply_mesh");
+}
+
+#[test]
+fn spectrum_table_corpus() {
+    replay("spectrum_table");
+}
+
+#[test]
+fn every_target_has_a_corpus_test() {
+    // a target added to the harness without a replay test above would go unreplayed
+    let src = include_str!("fuzz_regression.rs");
+    for (name, _) in harness::TARGETS {
+        assert!(src.contains(&format!("replay(\"{name}\")")), "no replay test for `{name}`");
+    }
+}
 
 /// ply_mesh found a binary PLY with vertices near 1e31: the BVH build (obvhs) overflowed its
 /// f32 surface areas and indexed out of bounds. Such triangles are now skipped and counted as
