@@ -323,6 +323,13 @@ fn read_body(file: &str, elements: &[Element], src: &mut dyn Body) -> Result<Tri
             .iter()
             .position(|p| p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index"));
         if is_vertex {
+            if have_vertices {
+                // the vertex list is one element; a second would need its own normals and uvs
+                return Err(InputError::new(
+                    Location::file(file),
+                    "the header declares `element vertex` twice",
+                ));
+            }
             if xyz.iter().any(Option::is_none) {
                 return Err(InputError::new(
                     Location::file(file),
@@ -343,6 +350,11 @@ fn read_body(file: &str, elements: &[Element], src: &mut dyn Body) -> Result<Tri
                 Location::file(file),
                 "the `face` element has no `vertex_indices` list",
             ));
+        }
+        if el.props.is_empty() {
+            // instances without properties hold no data: `element x 66666666662` read nothing
+            // that many times (a hang)
+            continue;
         }
         let mut vals = vec![0f64; el.props.len()];
         let mut poly: Vec<i64> = Vec::new();
