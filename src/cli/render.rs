@@ -48,9 +48,14 @@ pub struct RenderArgs {
     /// EXR: half floats (values clamp at 65504).
     #[arg(long)]
     pub half: bool,
-    /// PNG: exposure in EV before clipping.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub exposure: f64,
+    /// PNG only: scale the image by 2^EV before clipping to [0, 1] and sRGB encoding (default 0).
+    /// EXR files keep the rendered radiometric values and refuse it; use `prism convert`.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "auto_exposure")]
+    pub exposure: Option<f64>,
+    /// PNG only: pick the exposure that maps the 99th percentile of the lit pixels' luminance
+    /// to white (printed as a note and stored in the metadata as prism:exposure_ev).
+    #[arg(long)]
+    pub auto_exposure: bool,
     /// PNG: 16 bits per channel.
     #[arg(long)]
     pub png16: bool,
@@ -74,8 +79,14 @@ fn bad(flag: &str, msg: String) -> Error {
 
 pub fn run(a: RenderArgs) -> Result<(), Error> {
     let format = Format::from_path(&a.output).map_err(|e| Error::Input(e.in_file("--output")))?;
-    if !a.exposure.is_finite() {
-        return Err(bad("--exposure", format!("exposure {} is not finite", a.exposure)));
+    if let Some(ev) = a.exposure.filter(|ev| !ev.is_finite() || ev.abs() > 64.0) {
+        return Err(bad("--exposure", format!("exposure {ev} EV must be finite and within ±64")));
+    }
+    if (a.exposure.is_some() || a.auto_exposure) && format != Format::Png {
+        return Err(bad(
+            "--exposure",
+            "--exposure and --auto-exposure apply to .png outputs (an EXR keeps the rendered values; `prism convert IN.exr OUT.png --exposure EV` makes a display copy)".into(),
+        ));
     }
     if (a.half || a.xyz) && format != Format::Exr {
         return Err(bad("--half/--xyz", "--half and --xyz apply to .exr outputs".into()));
@@ -146,7 +157,7 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     out.stats.seconds.load = load_s;
 
     let t = Instant::now();
-    let metadata = vec![
+    let mut metadata = vec![
         ("prism:version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
         ("prism:scene".to_string(), a.scene.display().to_string()),
         ("prism:seed".to_string(), sc.settings.seed.to_string()),
@@ -154,8 +165,20 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
         ("prism:spp".to_string(), sc.settings.spp.to_string()),
         ("prism:plan_hash".to_string(), out.stats.plan_hash.clone()),
     ];
-    let img = out.film.to_image(a.alpha, a.xyz, metadata);
-    let wopts = WriteOptions { half: a.half, exposure_ev: a.exposure, png16: a.png16 };
+    let mut img = out.film.to_image(a.alpha, a.xyz, Vec::new());
+    let exposure_ev = match a.exposure {
+        Some(ev) => ev,
+        None if a.auto_exposure => output::exposure::auto_exposure_ev(&img),
+        None => 0.0,
+    };
+    if a.auto_exposure && !a.quiet {
+        eprintln!("note: auto exposure {exposure_ev:+.2} EV");
+    }
+    if format == Format::Png {
+        metadata.push(("prism:exposure_ev".to_string(), exposure_ev.to_string()));
+    }
+    img.metadata = metadata;
+    let wopts = WriteOptions { half: a.half, exposure_ev, png16: a.png16 };
     let rep = output::write(&img, &a.output, &wopts)?;
     out.stats.seconds.write = t.elapsed().as_secs_f64();
     if rep.clamped_to_half > 0 {

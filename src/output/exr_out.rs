@@ -43,7 +43,10 @@ fn channel(name: &str, values: Vec<f32>, half: bool, report: &mut WriteReport) -
     } else {
         FlatSamples::F32(clean)
     };
-    AnyChannel::new(name, samples)
+    let mut ch = AnyChannel::new(name, samples);
+    // pLinear marks perceptually linear channels (chroma); radiometric values are not.
+    ch.quantize_linearly = false;
+    ch
 }
 
 /// Write `img` to `path` (already a temporary name).

@@ -15,6 +15,18 @@ pub fn display_value(linear: f32, exposure_scale: f64) -> f64 {
     if !v.is_finite() || v <= 0.0 { 0.0 } else { encode(v.min(1.0)) }
 }
 
+/// The sRGB primaries and D65 white as the PNG `cHRM` chunk stores them (× 100000).
+fn srgb_chromaticities() -> png::SourceChromaticities {
+    let p = |x: u32, y: u32| (png::ScaledFloat::from_scaled(x), png::ScaledFloat::from_scaled(y));
+    png::SourceChromaticities {
+        white: p(31270, 32900),
+        red: p(64000, 33000),
+        green: p(30000, 60000),
+        blue: p(15000, 6000),
+    }
+}
+
+/// Write `img` as PNG to `path` (already a temporary name).
 pub fn write(img: &LinearImage, path: &Path, opts: &WriteOptions) -> Result<WriteReport, Error> {
     let mut report = WriteReport::default();
     let scale = 2f64.powf(opts.exposure_ev);
@@ -24,6 +36,10 @@ pub fn write(img: &LinearImage, path: &Path, opts: &WriteOptions) -> Result<Writ
     enc.set_color(if has_alpha { png::ColorType::Rgba } else { png::ColorType::Rgb });
     enc.set_depth(if opts.png16 { png::BitDepth::Sixteen } else { png::BitDepth::Eight });
     enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    // gAMA and cHRM beside sRGB, with the values the PNG specification (W3C PNG 2003, §11.3.3.5)
+    // gives for sRGB images, for readers that ignore the sRGB chunk.
+    enc.set_source_gamma(png::ScaledFloat::from_scaled(45455));
+    enc.set_source_chromaticities(srgb_chromaticities());
     enc.set_compression(png::Compression::Fast);
     for (k, v) in &img.metadata {
         enc.add_text_chunk(super::ascii(k), super::ascii(v)).map_err(|e| Error::Internal(e.to_string()))?;
@@ -84,6 +100,8 @@ mod tests {
         let bytes = std::fs::read(&p).unwrap();
         assert_eq!(&bytes[1..4], b"PNG");
         assert!(bytes.windows(4).any(|w| w == b"sRGB"), "no sRGB chunk");
+        assert!(bytes.windows(4).any(|w| w == b"gAMA"), "no gAMA chunk");
+        assert!(bytes.windows(4).any(|w| w == b"cHRM"), "no cHRM chunk");
         assert!(bytes.windows(10).any(|w| w == b"prism:seed"), "no metadata");
         let dec = png::Decoder::new(std::io::Cursor::new(bytes));
         let mut r = dec.read_info().unwrap();
