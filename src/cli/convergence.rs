@@ -30,7 +30,7 @@ pub struct ConvergenceArgs {
     /// rendering one.
     #[arg(long)]
     pub reference: Option<PathBuf>,
-    /// Samples per pixel of the grid:1 references (conventions §5: ≥ 256 for claims).
+    /// Samples per pixel of the grid:1 references (use at least 256 for the numbers you quote).
     #[arg(long, default_value_t = 256)]
     pub ref_spp: u32,
     /// Largest spp of the spp sweeps.

@@ -4,8 +4,11 @@ mod brdf;
 mod convergence;
 mod diff;
 mod fresnel;
+mod image_out;
 mod plan;
+mod progress;
 mod render;
+mod scene_input;
 mod xyz;
 
 use clap::{Parser, Subcommand};
@@ -24,7 +27,7 @@ struct Cli {
 enum Command {
     /// Error against render time per spectral mode (CSV, SVG plot, HTML report).
     Convergence(convergence::ConvergenceArgs),
-    /// Compare two images by conventions §5 (ΔE00 over lit pixels, RMSE).
+    /// Compare two images: CIEDE2000 over the lit pixels, RMSE and relative RMSE.
     Diff(diff::DiffArgs),
     /// Print the render plan of a scene: per-λ work, what is factored out, what is skipped.
     Plan(plan::PlanArgs),
@@ -92,12 +95,19 @@ fn usage_error(e: clap::Error) -> i32 {
             let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
             let first = lines.next().unwrap_or("usage error");
             let mut first = first.strip_prefix("error: ").unwrap_or(first).to_string();
+            let rest: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage:")).collect();
+            // clap's suggestion ("tip: a similar argument exists: '--threads'") stays in the line
+            let tips: Vec<&str> = rest.iter().filter_map(|l| l.strip_prefix("tip: ")).collect();
             // "the following required arguments were not provided:" lists them on the next lines
             if first.ends_with(':') {
-                let items: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage:")).collect();
+                let items: Vec<&str> = rest.iter().copied().filter(|l| !l.starts_with("tip: ")).collect();
                 first = format!("{} {}", first, items.join(", "));
             }
-            eprintln!("error: {first} (see `prism --help`)");
+            let mut hint = tips.join("; ");
+            if !hint.is_empty() {
+                hint.push_str("; ");
+            }
+            eprintln!("error: {first} ({hint}see `prism --help`)");
             2
         }
     }

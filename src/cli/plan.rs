@@ -1,18 +1,16 @@
-//! `prism plan SCENE [--json] [--spectral MODE]`: what a render of SCENE will evaluate per
+//! `prism plan SCENE [--json] [--spectral MODE] [-D NAME=VALUE]`: what a render of SCENE will evaluate per
 //! wavelength, what it factors out and what it leaves out, with the plan's hash.
-
-use std::path::PathBuf;
 
 use clap::Args;
 
 use prism::error::Error;
 use prism::plan::{Plan, print};
-use prism::scene::{self, SpectralMode};
+use prism::scene::SpectralMode;
 
 #[derive(Args, Debug)]
 pub struct PlanArgs {
-    /// Scene file.
-    pub scene: PathBuf,
+    #[command(flatten)]
+    pub input: super::scene_input::SceneArgs,
     /// Plan for this spectral mode instead of the scene's.
     #[arg(long)]
     pub spectral: Option<String>,
@@ -22,7 +20,7 @@ pub struct PlanArgs {
 }
 
 pub fn run(a: PlanArgs) -> Result<(), Error> {
-    let mut sc = scene::load(&a.scene)?;
+    let (mut sc, _notes) = a.input.load()?;
     if let Some(m) = &a.spectral {
         sc.settings.spectral = SpectralMode::parse(m).map_err(|e| Error::Input(e.in_file("--spectral")))?;
     }

@@ -1,6 +1,8 @@
 //! `prism render SCENE -o OUT [--width W --height H] [--spp N] [--spectral MODE] [--seed S]
-//! [--threads T] [--quiet] [--stats FILE.json] [--half] [--exposure EV] [--png16] [--xyz]
-//! [--alpha]`: the output extension (.exr or .png) picks the format.
+//! [-t T] [--quiet] [--stats FILE.json] [--half] [--exposure EV | --auto-exposure] [--png16]
+//! [--xyz] [--alpha] [-D NAME=VALUE]`: the output extension (.exr or .png) picks the format;
+//! SCENE `-` reads standard input and `-o -` writes the image to standard output
+//! (`--format-out png|exr`).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -11,15 +13,19 @@ use clap::Args;
 use prism::error::{Error, InputError};
 use prism::output::{self, Format, WriteOptions};
 use prism::render::{self, RenderOptions};
-use prism::scene::{self, SpectralMode};
+use prism::scene::SpectralMode;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Scene file (.toml).
-    pub scene: PathBuf,
-    /// Output image (.exr: linear sRGB float; .png: sRGB 8-bit).
+    #[command(flatten)]
+    pub input: super::scene_input::SceneArgs,
+    /// Output image (.exr: linear sRGB float; .png: sRGB 8-bit); `-` writes to standard output
+    /// in the format --format-out names.
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
+    /// Image format when writing to standard output (`-o -`).
+    #[arg(long, value_enum)]
+    pub format_out: Option<super::image_out::OutFormat>,
     /// Override the image width (alone: the height follows the scene's aspect ratio).
     #[arg(long)]
     pub width: Option<u32>,
@@ -30,19 +36,19 @@ pub struct RenderArgs {
     #[arg(long)]
     pub spp: Option<u32>,
     /// Spectral mode: auto (default), grid:Δλ (1, 2, 5, 10, 20), hero:N, visible:N, quadrature:K,
-    /// or the comparison modes rgb (Mitsuba 3 scalar_rgb conventions) and rgb:point.
+    /// or the comparison modes rgb (RGB rendering as Mitsuba 3's scalar_rgb does it) and rgb:point.
     #[arg(long)]
     pub spectral: Option<String>,
     /// Random seed.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(short = 't', long)]
     pub threads: Option<usize>,
     /// No progress bar and no summary.
     #[arg(long)]
     pub quiet: bool,
-    /// Write counters and timings as JSON (conventions §6).
+    /// Write counters and timings (rays, BRDF evaluations, seconds per stage) as JSON.
     #[arg(long)]
     pub stats: Option<PathBuf>,
     /// EXR: half floats (values clamp at 65504).
@@ -65,9 +71,6 @@ pub struct RenderArgs {
     /// Add an alpha (coverage) channel.
     #[arg(long)]
     pub alpha: bool,
-    /// Mitsuba scene parameter: replaces $NAME in the scene (repeatable), e.g. -D spp=16.
-    #[arg(short = 'D', value_name = "NAME=VALUE")]
-    pub define: Vec<String>,
     /// Tile edge in pixels (does not change the image).
     #[arg(long, default_value_t = 32)]
     pub tile: u32,
@@ -78,7 +81,14 @@ fn bad(flag: &str, msg: String) -> Error {
 }
 
 pub fn run(a: RenderArgs) -> Result<(), Error> {
-    let format = Format::from_path(&a.output).map_err(|e| Error::Input(e.in_file("--output")))?;
+    let format = super::image_out::out_format(&a.output, a.format_out)?;
+    let to_stdout = a.output.as_os_str() == "-";
+    if to_stdout && std::io::stdout().is_terminal() {
+        return Err(bad(
+            "--output",
+            "refusing to write an image to a terminal; redirect standard output".into(),
+        ));
+    }
     if let Some(ev) = a.exposure.filter(|ev| !ev.is_finite() || ev.abs() > 64.0) {
         return Err(bad("--exposure", format!("exposure {ev} EV must be finite and within ±64")));
     }
@@ -95,7 +105,7 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
         return Err(bad("--png16", "--png16 applies to .png outputs".into()));
     }
     let t = Instant::now();
-    let (mut sc, notes) = scene::mitsuba::load_any(&a.scene, &a.define)?;
+    let (mut sc, notes) = a.input.load()?;
     notes.iter().filter(|_| !a.quiet).for_each(|n| eprintln!("note: {n}"));
     if !a.quiet {
         for m in &sc.materials {
@@ -131,22 +141,11 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     super::resize(&mut sc, a.width, a.height, 1 << 16)?;
 
     let show = !a.quiet && std::io::stderr().is_terminal();
-    let bar = if show {
-        let b = indicatif::ProgressBar::new(0);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} rendering [{bar:40}] {pos}/{len} tiles {elapsed_precise}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
-    let progress = |done: usize, total: usize| {
+    let bar = show.then(|| super::progress::bar(&sc, a.tile));
+    // Workers finish tiles in any order: each adds one (`inc`), so the count never goes back.
+    let progress = |_done: usize, _total: usize| {
         if let Some(b) = &bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
+            b.inc(1);
         }
     };
     let opts = RenderOptions { threads: a.threads, tile: a.tile, progress: Some(&progress) };
@@ -159,7 +158,7 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     let t = Instant::now();
     let mut metadata = vec![
         ("prism:version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-        ("prism:scene".to_string(), a.scene.display().to_string()),
+        ("prism:scene".to_string(), a.input.display()),
         ("prism:seed".to_string(), sc.settings.seed.to_string()),
         ("prism:spectral".to_string(), sc.settings.spectral.to_string()),
         ("prism:spp".to_string(), sc.settings.spp.to_string()),
@@ -179,7 +178,11 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     }
     img.metadata = metadata;
     let wopts = WriteOptions { half: a.half, exposure_ev, png16: a.png16 };
-    let rep = output::write(&img, &a.output, &wopts)?;
+    let rep = if to_stdout {
+        super::image_out::write_stdout(&img, format, &wopts)?
+    } else {
+        output::write(&img, &a.output, &wopts)?
+    };
     out.stats.seconds.write = t.elapsed().as_secs_f64();
     if rep.clamped_to_half > 0 {
         eprintln!(
@@ -195,7 +198,7 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
         let s = &out.stats;
         eprintln!(
             "{}: {}×{} {} spp {} in {:.3} s ({} camera rays, {} shadow rays, {} per-λ evaluations)",
-            a.output.display(),
+            if to_stdout { "<stdout>".to_string() } else { a.output.display().to_string() },
             sc.camera.width,
             sc.camera.height,
             s.spp,
