@@ -2,9 +2,12 @@
 
 mod brdf;
 mod convergence;
+mod convert;
 mod diff;
+mod error_image;
 mod fresnel;
 mod image_out;
+mod info;
 mod plan;
 mod progress;
 mod render;
@@ -27,8 +30,13 @@ struct Cli {
 enum Command {
     /// Error against render time per spectral mode (CSV, SVG plot, HTML report).
     Convergence(convergence::ConvergenceArgs),
-    /// Compare two images: CIEDE2000 over the lit pixels, RMSE and relative RMSE.
+    /// Compare two images: CIEDE2000 over the lit pixels, RMSE and relative RMSE; exit 1 past
+    /// --threshold; a false-colour error image.
     Diff(diff::DiffArgs),
+    /// Describe an image: size, channels, chromaticities, min/max/mean, NaN/Inf, metadata.
+    Info(info::InfoArgs),
+    /// Convert between EXR and PNG (exposure, sRGB curve, chromaticities).
+    Convert(convert::ConvertArgs),
     /// Print the render plan of a scene: per-λ work, what is factored out, what is skipped.
     Plan(plan::PlanArgs),
     /// Render a scene to an EXR or PNG image.
@@ -45,6 +53,8 @@ fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Convergence(a) => convergence::run(a),
         Command::Diff(a) => diff::run(a),
+        Command::Info(a) => info::run(a),
+        Command::Convert(a) => convert::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Render(a) => render::run(a),
         Command::Xyz(a) => xyz::run(a),

@@ -3,6 +3,7 @@
 //! Every file is written to a temporary name in the target directory and renamed, so a failed
 //! or interrupted write never leaves a partial output.
 
+pub mod chromaticities;
 pub mod exposure;
 pub mod exr_out;
 pub mod png_out;

@@ -7,13 +7,20 @@ use super::LinearImage;
 use crate::colour::srgb::decode;
 use crate::error::{Error, InputError, Location};
 
-/// Read an `.exr` or `.png` image as linear sRGB.
+/// Read an `.exr` or `.png` image as linear sRGB (an EXR in other primaries is converted).
 pub fn read_linear(path: &Path) -> Result<LinearImage, Error> {
     if !path.exists() {
         return Err(Error::Input(InputError::new(Location::path(path), "no such file")));
     }
     match super::Format::from_path(path)? {
-        super::Format::Exr => super::exr_out::read(path),
+        super::Format::Exr => {
+            // values in other primaries (the `chromaticities` attribute) become linear sRGB
+            let mut img = super::exr_out::read(path)?;
+            if let Some(c) = super::chromaticities::read_exr_chromaticities(path)? {
+                super::chromaticities::convert_to_srgb(&mut img, &c);
+            }
+            Ok(img)
+        }
         super::Format::Png => {
             let img = image::open(path)
                 .map_err(|e| {
