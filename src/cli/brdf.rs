@@ -3,7 +3,7 @@
 //! * `list [--model ID] [--json]`: every model, its parameters (kind, default, unit, range),
 //!   citation, declared terms, and whether it claims reciprocity and energy conservation with
 //!   its default parameters.
-//! * `eval --model ID [--set KEY=VALUE]... [--metal ID] --wi θ,φ --wo θ,φ --wavelength NM [--json]`:
+//! * `eval --model ID [--set KEY=VALUE]... [--metal ID] --wi θ,φ --wo θ,φ --wavelength NM|A:B:STEP [--json]`:
 //!   f_r in sr⁻¹, no cosine (conventions §3); angles in degrees, φ from the tangent (x) axis.
 //!   JSON: `{"model", "value", "wavelength_nm", "specular_delta"}`; `specular_delta` is the
 //!   reflectance ρ_s(θ_i, λ) of the model's mirror delta lobe (`L_o = ρ_s · L_i` along the mirror
@@ -82,10 +82,10 @@ pub struct EvalArgs {
     /// Direction to the viewer: THETA,PHI in degrees.
     #[arg(long, value_name = "THETA,PHI", value_parser = parse_direction, allow_hyphen_values = true)]
     pub wo: (f64, f64),
-    /// Wavelength in nm.
-    #[arg(long, value_name = "NM", value_parser = parse_wavelength, allow_hyphen_values = true)]
-    pub wavelength: f64,
-    /// Print {"model", "value", "wavelength_nm"}.
+    /// Wavelength in nm, or a range START:END:STEP (e.g. 380:780:10) for a table.
+    #[arg(long, value_name = "NM|START:END:STEP", value_parser = super::wavelengths::parse, allow_hyphen_values = true)]
+    pub wavelength: super::wavelengths::WavelengthSpec,
+    /// Print {"model", "value", "wavelength_nm", "specular_delta"} (an array of them for a range).
     #[arg(long)]
     pub json: bool,
 }
@@ -220,19 +220,41 @@ fn build(m: &ModelArgs) -> Result<(&'static ModelInfo, Arc<dyn Brdf>), Error> {
 fn eval(a: EvalArgs) -> Result<(), Error> {
     let (info, b) = build(&a.model)?;
     let (wi, wo) = (direction_deg(a.wi.0, a.wi.1), direction_deg(a.wo.0, a.wo.1));
-    let v = b.eval_one(wi, wo, a.wavelength as f32) as f64;
-    if !v.is_finite() {
-        return Err(Error::Internal(format!("{} returned {v}", info.id)));
+    let mut rows = Vec::with_capacity(a.wavelength.nm.len());
+    for &l in &a.wavelength.nm {
+        let v = b.eval_one(wi, wo, l as f32) as f64;
+        if !v.is_finite() {
+            return Err(Error::Internal(format!("{} returned {v} at {l} nm", info.id)));
+        }
+        let spec = b.specular_delta().map(|s| s.eval(wi.z.clamp(0.0, 1.0) as f64, l));
+        rows.push((l, v, spec));
     }
-    let spec = b.specular_delta().map(|s| s.eval(wi.z.clamp(0.0, 1.0) as f64, a.wavelength));
+    let row_json = |&(l, v, spec): &(f64, f64, Option<f64>)| json!({ "model": info.id, "value": v, "wavelength_nm": l, "specular_delta": spec });
+    if a.wavelength.range {
+        if a.json {
+            let arr: Vec<_> = rows.iter().map(row_json).collect();
+            super::out(&format!("{}\n", serde_json::Value::Array(arr)));
+        } else {
+            let mut s = format!(
+                "# {}: f_r in sr^-1 (wi θ={}° φ={}°, wo θ={}° φ={}°)\nwavelength_nm  f_r",
+                info.id, a.wi.0, a.wi.1, a.wo.0, a.wo.1
+            );
+            s += if b.specular_delta().is_some() { "  rho_s\n" } else { "\n" };
+            for (l, v, spec) in &rows {
+                s += &format!("{l:<14} {v:.12e}");
+                s += &spec.map(|r| format!("  {r:.12e}\n")).unwrap_or_else(|| "\n".into());
+            }
+            super::out(&s);
+        }
+        return Ok(());
+    }
+    let (l, v, spec) = rows[0];
     if a.json {
-        let j =
-            json!({ "model": info.id, "value": v, "wavelength_nm": a.wavelength, "specular_delta": spec });
-        super::out(&format!("{j}\n"));
+        super::out(&format!("{}\n", row_json(&rows[0])));
     } else {
         super::out(&format!(
-            "{}: f_r = {v} sr^-1 at {} nm (wi θ={}° φ={}°, wo θ={}° φ={}°)\n",
-            info.id, a.wavelength, a.wi.0, a.wi.1, a.wo.0, a.wo.1
+            "{}: f_r = {v} sr^-1 at {l} nm (wi θ={}° φ={}°, wo θ={}° φ={}°)\n",
+            info.id, a.wi.0, a.wi.1, a.wo.0, a.wo.1
         ));
         if let Some(r) = spec {
             super::out(&format!(

@@ -1,10 +1,11 @@
-//! `prism fresnel (--metal ID | --n N [--k K]) (--cos C | --theta DEG) [--wavelength NM] [--json]`
+//! `prism fresnel (--metal ID | --n N [--k K]) (--cos C | --theta DEG) [--wavelength NM|A:B:STEP] [--json]`
 //!
 //! Exact conductor Fresnel reflectance of η = n + ik seen from vacuum, in f64: the unpolarised
 //! `F` and the polarised `Rs`, `Rp`. `--metal` takes a bundled id (conventions §7), a CSV file
 //! `wavelength_nm,n,k` or a Mitsuba `X.eta.spd` (with `X.k.spd` beside it); its n and k are
 //! interpolated linearly at `--wavelength` (default 550 nm). `--json` prints
-//! `{"F", "Rs", "Rp", "n", "k", "cos", "wavelength_nm", "metal"}`.
+//! `{"F", "Rs", "Rp", "n", "k", "cos", "wavelength_nm", "metal"}`. A range
+//! `--wavelength 380:780:10` prints a table (one row per wavelength) or a JSON array of them.
 
 use clap::Args;
 use serde_json::json;
@@ -33,9 +34,10 @@ pub struct FresnelArgs {
     /// Angle of incidence in degrees, in [0, 90] (instead of --cos).
     #[arg(long, allow_negative_numbers = true)]
     pub theta: Option<f64>,
-    /// Wavelength in nm at which a metal's n and k are taken (default 550).
-    #[arg(long, allow_negative_numbers = true)]
-    pub wavelength: Option<f64>,
+    /// Wavelength in nm at which a metal's n and k are taken (default 550), or a range
+    /// START:END:STEP (e.g. 380:780:10) for a table.
+    #[arg(long, value_name = "NM|START:END:STEP", allow_negative_numbers = true)]
+    pub wavelength: Option<String>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -76,10 +78,29 @@ pub fn run(a: FresnelArgs) -> Result<(), Error> {
             "with --n/--k the index is the same at every wavelength",
         ));
     }
-    let lambda = a.wavelength.unwrap_or(550.0);
-    if !(lambda.is_finite() && lambda > 0.0) {
-        return Err(bad("--wavelength", format!("{lambda} is not a positive wavelength"), "in nm, e.g. 550"));
+    let lambdas = match a.wavelength.as_deref() {
+        None => vec![550.0],
+        Some(r) if r.contains(':') => {
+            super::wavelengths::parse(r)
+                .map_err(|m| bad("--wavelength", m, "START:END:STEP in nm, e.g. 380:780:10"))?
+                .nm
+        }
+        Some(one) => {
+            let lambda: f64 = one.trim().parse().unwrap_or(f64::NAN);
+            if !(lambda.is_finite() && lambda > 0.0) {
+                return Err(bad(
+                    "--wavelength",
+                    format!("{one} is not a positive wavelength"),
+                    "in nm, e.g. 550",
+                ));
+            }
+            vec![lambda]
+        }
+    };
+    if a.wavelength.as_deref().is_some_and(|w| w.contains(':')) {
+        return table(&a, cos, &lambdas);
     }
+    let lambda = lambdas[0];
     let (label, reference, n, k) = match &a.metal {
         Some(m) => {
             let lib = Library::new();
@@ -125,6 +146,48 @@ pub fn run(a: FresnelArgs) -> Result<(), Error> {
         }
         s += &format!("cosθ    {cos} (θ = {theta:.6}°)\n");
         s += &format!("F       {f:.15}\nRs      {:.15}\nRp      {:.15}\n", p.rs, p.rp);
+        super::out(&s);
+    }
+    Ok(())
+}
+
+/// `--wavelength START:END:STEP` with `--metal`: one row (or JSON object) per wavelength.
+fn table(a: &FresnelArgs, cos: f64, lambdas: &[f64]) -> Result<(), Error> {
+    let m = a.metal.as_deref().expect("a range needs --metal (checked above)");
+    let lib = Library::new();
+    let ior = lib.resolve(m, None).map_err(|e| match e {
+        Error::Input(ie) => Error::Input(ie.in_file("--metal")),
+        other => other,
+    })?;
+    let rows: Vec<(f64, f64, f64, prism::brdf::conductor::Polarized<f64>)> = lambdas
+        .iter()
+        .map(|&l| {
+            let (n, k) = (ior.n.eval(l), ior.k.eval(l));
+            (l, n, k, conductor_polarized_f64(cos, n, k))
+        })
+        .collect();
+    if a.json {
+        let v: Vec<_> = rows
+            .iter()
+            .map(|(l, n, k, p)| {
+                json!({ "F": p.unpolarized(), "Rs": p.rs, "Rp": p.rp, "n": n, "k": k, "cos": cos,
+                        "wavelength_nm": l, "metal": ior.id })
+            })
+            .collect();
+        super::out(&format!("{}\n", serde_json::to_string_pretty(&v).expect("json")));
+    } else {
+        let mut s = format!(
+            "# {} at cosθ = {cos}\n{:<14} {:>17} {:>17} {:>17} {:>12} {:>12}\n",
+            ior.id, "wavelength_nm", "F", "Rs", "Rp", "n", "k"
+        );
+        for (l, n, k, p) in &rows {
+            s += &format!(
+                "{l:<14} {:>17.15} {:>17.15} {:>17.15} {n:>12.6} {k:>12.6}\n",
+                p.unpolarized(),
+                p.rs,
+                p.rp
+            );
+        }
         super::out(&s);
     }
     Ok(())

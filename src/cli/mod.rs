@@ -1,6 +1,7 @@
 //! Subcommands, one file each, and the mapping of errors to exit codes.
 
 mod brdf;
+mod completions;
 mod convergence;
 mod convert;
 mod diff;
@@ -8,10 +9,12 @@ mod error_image;
 mod fresnel;
 mod image_out;
 mod info;
+mod metals;
 mod plan;
 mod progress;
 mod render;
 mod scene_input;
+mod wavelengths;
 mod xyz;
 
 use clap::{Parser, Subcommand};
@@ -21,7 +24,7 @@ use prism::Error;
 /// prism: a spectral local-illumination renderer.
 #[derive(Parser, Debug)]
 #[command(name = "prism", version, about, long_about = None)]
-struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
     command: Command,
 }
@@ -47,6 +50,12 @@ enum Command {
     Brdf(brdf::BrdfArgs),
     /// Exact conductor Fresnel reflectance (F, Rs, Rp) of a metal id or of n + ik, in f64.
     Fresnel(fresnel::FresnelArgs),
+    /// The bundled metals: ids, datasets, wavelength ranges, sources and licences.
+    Metals(metals::MetalsArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(completions::CompletionsArgs),
+    /// Print the man page (or write one per subcommand with --out DIR).
+    Man(completions::ManArgs),
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
@@ -60,6 +69,9 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Xyz(a) => xyz::run(a),
         Command::Fresnel(a) => fresnel::run(a),
         Command::Brdf(a) => brdf::run(a),
+        Command::Metals(a) => metals::run(a),
+        Command::Completions(a) => completions::completions(a),
+        Command::Man(a) => completions::man(a),
     }
 }
 
