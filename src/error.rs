@@ -20,18 +20,22 @@ pub struct Location {
 }
 
 impl Location {
+    /// A whole file.
     pub fn file(file: impl Into<String>) -> Self {
         Location { file: Some(file.into()), line: None, col: None }
     }
 
+    /// A whole file, by path.
     pub fn path(path: &Path) -> Self {
         Self::file(path.display().to_string())
     }
 
+    /// A line and column in a file.
     pub fn at(file: impl Into<String>, line: usize, col: usize) -> Self {
         Location { file: Some(file.into()), line: Some(line), col: Some(col) }
     }
 
+    /// A line in a file.
     pub fn line(file: impl Into<String>, line: usize) -> Self {
         Location { file: Some(file.into()), line: Some(line), col: None }
     }
@@ -55,12 +59,16 @@ impl fmt::Display for Location {
 /// A problem with what the user gave us: exit code 2.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct InputError {
+    /// Where the problem is.
     pub location: Location,
+    /// What is wrong.
     pub message: String,
+    /// How to fix it, if we can say.
     pub hint: Option<String>,
 }
 
 impl InputError {
+    /// An error at `location`.
     pub fn new(location: Location, message: impl Into<String>) -> Self {
         InputError { location, message: message.into(), hint: None }
     }
@@ -70,6 +78,7 @@ impl InputError {
         Self::new(Location::default(), message)
     }
 
+    /// Add a hint (printed in parentheses after the message).
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
         self.hint = Some(hint.into());
         self
@@ -109,7 +118,9 @@ pub enum Error {
     /// bad input (exit 2); failing to write is an internal failure (exit 1).
     #[error("{path}: {source}")]
     Io {
+        /// The path as the user gave it.
         path: String,
+        /// The underlying I/O error.
         source: std::io::Error,
         /// true when the path was an input the user named
         input: bool,
@@ -130,6 +141,7 @@ impl Error {
         }
     }
 
+    /// An [`Error::Input`] at `location`.
     pub fn input(location: Location, message: impl Into<String>) -> Self {
         Error::Input(InputError::new(location, message))
     }
@@ -145,6 +157,7 @@ impl Error {
     }
 }
 
+/// prism's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 #[cfg(test)]

@@ -71,6 +71,7 @@ pub const MIN_DENOMINATOR: f64 = 1e-30;
 /// The diffuse constant 28/(23π).
 pub const DIFFUSE_CONSTANT: f64 = 28.0 / (23.0 * PI);
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "ashikhmin-shirley",
     name: "Ashikhmin-Shirley 2000",
@@ -204,6 +205,7 @@ pub struct AshikhminShirley {
 }
 
 impl AshikhminShirley {
+    /// The model with Fresnel term `fresnel`, diffuse reflectance `rd` and the exponents `nu`, `nv` along the tangent and bitangent.
     pub fn new(fresnel: AsFresnel, rd: Spectrum, nu: f64, nv: f64) -> Self {
         let one_minus_rs = match &fresnel {
             AsFresnel::Schlick(rs) => complement(rs),

@@ -30,6 +30,7 @@ use super::{Brdf, ModelInfo, ParamSpec, Params, Term, TermWeight, both_above};
 use crate::error::InputError;
 use crate::spectrum::Spectrum;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "blinn",
     name: "Blinn (Trowbridge-Reitz microfacets)",
@@ -79,6 +80,7 @@ pub fn d3(cos_alpha: f64, c3: f64) -> f64 {
 }
 
 impl Blinn {
+    /// The model with distribution constant `c3`, `normalized` distribution or not, index η(λ), specular weight `ks` and diffuse reflectance `rd`.
     pub fn new(c3: f64, normalized: bool, eta: Spectrum, ks: f64, rd: Spectrum) -> Self {
         let mut terms = vec![match eta.as_constant() {
             Some(_) => Term::spectrum("specular", Spectrum::Constant(1.0)),

@@ -42,6 +42,7 @@ const PARAMS: &[ParamSpec] = &[
     DIFFUSE_KD,
 ];
 
+/// The registry entry of the lecture's form (`blinn-phong`).
 pub const INFO: ModelInfo = ModelInfo {
     id: "blinn-phong",
     name: "Blinn-Phong (lecture form)",
@@ -52,6 +53,7 @@ pub const INFO: ModelInfo = ModelInfo {
     build: build_lecture,
 };
 
+/// The registry entry of the energy-normalised form (`blinn-phong-normalized`).
 pub const INFO_NORMALIZED: ModelInfo = ModelInfo {
     id: "blinn-phong-normalized",
     name: "Blinn-Phong (exactly normalised)",
@@ -150,6 +152,7 @@ impl BlinnPhong {
         Ok(Self::new(id, normalized, p.spectrum("ks"), p.float("alpha"), diffuse))
     }
 
+    /// The model from its coefficients (see the parameters of [`INFO`]).
     pub fn new(
         id: &'static str,
         normalized: bool,

@@ -68,10 +68,15 @@ pub enum CtFresnel {
 /// Everything a Cook–Torrance instance needs.
 #[derive(Clone, Debug)]
 pub struct CookTorranceConfig {
+    /// The microfacet distribution D (one lobe or a mixture).
     pub distribution: Distribution,
+    /// The masking-shadowing function G.
     pub masking: Masking,
+    /// How Λ, and so G1, is evaluated.
     pub g1: G1Form,
+    /// The normalisation: `ct1982` (F D G / (π (n·l)(n·v))) or `walter2007` (F D G / (4 (n·l)(n·v))).
     pub normalization: Normalization,
+    /// The Fresnel factor F.
     pub fresnel: CtFresnel,
     /// s, the specular fraction.
     pub s: f64,
@@ -95,6 +100,7 @@ const DISTRIBUTION: &[&str] = &["beckmann", "ggx", "mixture"];
 const MASKING: &[&str] = &["v-cavity", "smith-separable", "smith-correlated"];
 const G1: &[&str] = &["exact", "mitsuba-rational"];
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "cook-torrance",
     name: "Cook-Torrance",
@@ -308,6 +314,7 @@ pub fn build_with_fresnel(p: &Params, fresnel: CtFresnel) -> Result<Arc<dyn Brdf
 }
 
 impl CookTorrance {
+    /// The model from a complete configuration.
     pub fn new(cfg: CookTorranceConfig) -> Self {
         Self::with_id("cook-torrance", cfg)
     }
@@ -328,6 +335,7 @@ impl CookTorrance {
         CookTorrance { cfg, terms, id }
     }
 
+    /// The configuration the model was built from.
     pub fn config(&self) -> &CookTorranceConfig {
         &self.cfg
     }

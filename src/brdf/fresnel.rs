@@ -108,6 +108,7 @@ pub(super) fn fresnel_lobe_weights(
 /// Dielectric Fresnel with a wavelength-dependent η(λ), as a function of x = cosθ_d.
 #[derive(Clone, Debug)]
 pub struct DielectricFresnel {
+    /// Relative index of refraction η(λ).
     pub eta: Spectrum,
 }
 
@@ -128,6 +129,7 @@ impl ScalarSpectral for DielectricFresnel {
 /// (the extinction coefficient is ignored), then the exact dielectric formula.
 #[derive(Clone, Debug)]
 pub struct DielectricFresnelFromF0 {
+    /// Normal-incidence reflectance F0(λ) in [0, 1).
     pub f0: Spectrum,
 }
 

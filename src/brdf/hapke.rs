@@ -66,6 +66,7 @@ pub const MIN_COS_SUM: f32 = 1e-30;
 const H_FUNCTIONS: &[&str] = &["hapke2002", "hapke1981"];
 const PHASES: &[&str] = &["hg1", "hg2"];
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "hapke",
     name: "Hapke (IMSA 2002, smooth surface)",
@@ -166,9 +167,17 @@ impl HFunction {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Phase {
     /// One-term Henyey–Greenstein, ξ > 0 forward.
-    Hg1 { xi: f32 },
+    Hg1 {
+        /// Asymmetry ξ in (−1, 1).
+        xi: f32,
+    },
     /// Two-term Henyey–Greenstein, c > 0 backward.
-    Hg2 { b: f32, c: f32 },
+    Hg2 {
+        /// Lobe width b in [0, 1).
+        b: f32,
+        /// Backward weight: the lobes are (1 + c)/2 backward and (1 − c)/2 forward.
+        c: f32,
+    },
 }
 
 /// `(1 − a²)/(1 + 2a cos g + a²)^{3/2}`: a > 0 peaks at g = π (forward scattering).
@@ -200,6 +209,7 @@ pub struct Hapke {
 }
 
 impl Hapke {
+    /// The model with single-scattering albedo `w`, the H-function approximation, the opposition surge amplitude `b0` and width `h`, and the particle phase function.
     pub fn new(w: Spectrum, h_function: HFunction, b0: f64, h: f64, phase: Phase) -> Self {
         Hapke {
             terms: [

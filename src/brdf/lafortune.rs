@@ -127,6 +127,7 @@ const PARAMS: [ParamSpec; 16] = [
     L3[4],
 ];
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "lafortune",
     name: "Lafortune 1997",
@@ -157,14 +158,18 @@ fn build(p: &Params) -> Result<Arc<dyn Brdf>, InputError> {
 pub struct Lobe {
     /// 0-based lobe number (names the term).
     pub index: usize,
+    /// The lobe's axis weights (C_x, C_y, C_z): the lobe is (C_x u_x v_x + C_y u_y v_y + C_z u_z v_z)^n.
     pub c: [f64; 3],
+    /// The exponent n(λ).
     pub n: Spectrum,
     /// `Some(n)` when the exponent does not depend on λ (a separable lobe).
     pub n_constant: Option<f64>,
+    /// The lobe's albedo weight ρ(λ).
     pub rho: Spectrum,
 }
 
 impl Lobe {
+    /// Lobe number `index` with weights `c`, exponent `n` and albedo `rho`.
     pub fn new(index: usize, c: [f64; 3], n: Spectrum, rho: Spectrum) -> Self {
         Lobe { index, c, n_constant: n.as_constant(), n, rho }
     }
@@ -205,6 +210,7 @@ pub struct Lafortune {
 }
 
 impl Lafortune {
+    /// The model: a Lambertian base `rho_d` plus the generalised cosine lobes.
     pub fn new(rho_d: Spectrum, lobes: Vec<Lobe>) -> Self {
         let rho_d = (rho_d.as_constant() != Some(0.0)).then_some(rho_d);
         let (mut parts, mut terms) = (Vec::new(), Vec::new());
@@ -231,6 +237,7 @@ impl Lafortune {
         Lafortune { rho_d, lobes, parts, terms, conserves: bound <= 1.0 + 1e-12 }
     }
 
+    /// The model's lobes.
     pub fn lobes(&self) -> &[Lobe] {
         &self.lobes
     }

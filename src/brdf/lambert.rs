@@ -17,6 +17,7 @@ use super::{Brdf, ModelInfo, ParamSpec, Params, Term, TermWeight, both_above};
 use crate::error::InputError;
 use crate::spectrum::Spectrum;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "lambert",
     name: "Lambert",

@@ -37,6 +37,7 @@ use crate::spectrum::Spectrum;
 /// Floor of `μ₀ + μ`.
 pub const MIN_COS_SUM: f32 = 1e-30;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "lommel-seeliger",
     name: "Lommel-Seeliger",

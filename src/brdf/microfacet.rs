@@ -41,7 +41,9 @@ pub const ALPHA_MIN: f64 = 1e-4;
 /// Shape of a microfacet normal distribution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NdfKind {
+    /// Beckmann (1963): D ∝ exp(−tan²θ_h / α²).
     Beckmann,
+    /// GGX / Trowbridge–Reitz (Walter et al. 2007).
     Ggx,
 }
 
@@ -57,16 +59,22 @@ pub enum G1Form {
 /// Masking-shadowing function.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Masking {
+    /// The V-cavity masking of Torrance & Sparrow and Cook & Torrance: min(1, 2(n·h)(n·v)/(v·h), 2(n·h)(n·l)/(v·h)).
     VCavity,
+    /// Smith, separable: G1(l) G1(v).
     SmithSeparable,
+    /// Smith, height-correlated: 1 / (1 + Λ(l) + Λ(v)).
     SmithCorrelated,
 }
 
 /// One (possibly anisotropic) distribution.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ndf {
+    /// The distribution's shape.
     pub kind: NdfKind,
+    /// Roughness α along the tangent (u).
     pub alpha_u: f64,
+    /// Roughness α along the bitangent (v).
     pub alpha_v: f64,
 }
 
@@ -76,6 +84,7 @@ impl Ndf {
         Ndf { kind, alpha_u: alpha_u.max(ALPHA_MIN), alpha_v: alpha_v.max(ALPHA_MIN) }
     }
 
+    /// Isotropic distribution of roughness `alpha` (clamped to ≥ [`ALPHA_MIN`]).
     pub fn isotropic(kind: NdfKind, alpha: f64) -> Self {
         Self::new(kind, alpha, alpha)
     }
@@ -195,12 +204,14 @@ pub fn ggx_lambda(a: f64) -> f64 {
 /// A distribution as the models use it: one lobe or Cook & Torrance's mixture of slopes.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Distribution {
+    /// One distribution.
     Single(Ndf),
     /// `(w_j, D_j)` with Σ w_j = 1 and w_j > 0.
     Mixture(Vec<(f64, Ndf)>),
 }
 
 impl Distribution {
+    /// D(h), normalised: ∫ D(h) (n·h) dω_h = 1 (the weighted sum for a mixture).
     pub fn d(&self, h: DVec3) -> f64 {
         match self {
             Distribution::Single(n) => n.d(h),
@@ -208,6 +219,7 @@ impl Distribution {
         }
     }
 
+    /// D(h) without its normalisation, as Cook & Torrance 1982 write Beckmann's.
     pub fn d_unnormalized(&self, h: DVec3) -> f64 {
         match self {
             Distribution::Single(n) => n.d_unnormalized(h),
@@ -215,6 +227,7 @@ impl Distribution {
         }
     }
 
+    /// Smith's Λ(v) in the given form (the weighted sum for a mixture).
     pub fn lambda(&self, v: DVec3, form: G1Form) -> f64 {
         match self {
             Distribution::Single(n) => n.lambda(v, form),

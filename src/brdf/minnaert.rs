@@ -37,6 +37,7 @@ use crate::spectrum::Spectrum;
 /// Saturation of the geometric factor [sr⁻¹].
 pub const MAX_FACTOR: f64 = 1e30;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "minnaert",
     name: "Minnaert 1941 (normalised)",
@@ -69,6 +70,7 @@ pub struct Minnaert {
 }
 
 impl Minnaert {
+    /// The model with albedo `rho` and limb-darkening exponent `k`.
     pub fn new(rho: Spectrum, k: f64) -> Self {
         Minnaert { terms: [Term::spectrum("diffuse", rho.clone())], rho, k }
     }

@@ -103,22 +103,27 @@ pub enum SpectralFactor {
 pub struct Term {
     /// Name as in the paper or the model's doc comment (`diffuse`, `specular`, `coating`, …).
     pub name: &'static str,
+    /// How the term depends on wavelength.
     pub factor: SpectralFactor,
 }
 
 impl Term {
+    /// A term whose spectral factor is the spectrum `s`.
     pub fn spectrum(name: &'static str, s: Spectrum) -> Self {
         Term { name, factor: SpectralFactor::Spectrum(s) }
     }
 
+    /// A term whose spectral factor is the scalar function `f(x, λ)`.
     pub fn of_scalar(name: &'static str, f: Arc<dyn ScalarSpectral>) -> Self {
         Term { name, factor: SpectralFactor::OfScalar(f) }
     }
 
+    /// A term whose wavelength dependence cannot be factored out (evaluated per λ).
     pub fn lambda_inside(name: &'static str) -> Self {
         Term { name, factor: SpectralFactor::LambdaInside }
     }
 
+    /// Is the wavelength inside the term, so it must be evaluated per wavelength?
     pub fn is_lambda_inside(&self) -> bool {
         matches!(self.factor, SpectralFactor::LambdaInside)
     }

@@ -60,6 +60,7 @@ pub const MAX_FACTOR: f64 = 1e30;
 
 const VARIANTS: &[&str] = &["qualitative", "full"];
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "oren-nayar",
     name: "Oren-Nayar 1994",

@@ -74,6 +74,7 @@ const PARAMS: &[ParamSpec] = &[
     DIFFUSE_KD,
 ];
 
+/// The registry entry of the lecture's form (`phong`).
 pub const INFO: ModelInfo = ModelInfo {
     id: "phong",
     name: "Phong (lecture form)",
@@ -83,6 +84,7 @@ pub const INFO: ModelInfo = ModelInfo {
     build: build_lecture,
 };
 
+/// The registry entry of the energy-normalised form (`phong-normalized`).
 pub const INFO_NORMALIZED: ModelInfo = ModelInfo {
     id: "phong-normalized",
     name: "Phong (energy-normalised)",
@@ -105,6 +107,7 @@ fn build_normalized(p: &Params) -> Result<Arc<dyn Brdf>, InputError> {
 /// or 1 (the lecture's raw k_d).
 #[derive(Clone, Debug)]
 pub struct Diffuse {
+    /// The diffuse reflectance ρ(λ).
     pub rho: Spectrum,
     /// 1/π for the albedo form, 1 for raw k_d.
     pub scale: f32,

@@ -37,6 +37,7 @@ use crate::spectrum::Spectrum;
 /// Parameters shared by `plastic` and `roughplastic` (Mitsuba's names and defaults).
 pub mod coating_params {
     use super::*;
+    /// `int_ior`: the coating's interior index of refraction.
     pub const INT_IOR: ParamSpec = ParamSpec::float(
         "int_ior",
         1.49,
@@ -44,6 +45,7 @@ pub mod coating_params {
         (1e-3, 100.0),
         "interior index of refraction (polypropylene 1.49)",
     );
+    /// `ext_ior`: the exterior index of refraction.
     pub const EXT_IOR: ParamSpec = ParamSpec::float(
         "ext_ior",
         1.000277,
@@ -51,14 +53,17 @@ pub mod coating_params {
         (1e-3, 100.0),
         "exterior index of refraction (air 1.000277)",
     );
+    /// `diffuse_reflectance`: ρ of the diffuse base.
     pub const DIFFUSE: ParamSpec =
         ParamSpec::spectrum("diffuse_reflectance", 0.5, (0.0, 1.0), "ρ, reflectance of the diffuse base");
+    /// `specular_reflectance`: the factor on the coating's specular reflection.
     pub const SPECULAR: ParamSpec = ParamSpec::spectrum(
         "specular_reflectance",
         1.0,
         (0.0, 1.0),
         "k_s, factor on the coating's specular reflection (1 for physical realism)",
     );
+    /// `nonlinear`: account for the colour shift of internal scattering (Mitsuba's `nonlinear`).
     pub const NONLINEAR: ParamSpec = ParamSpec {
         name: "nonlinear",
         kind: ParamKind::Bool,
@@ -79,6 +84,7 @@ pub fn eta_from(p: &Params) -> Result<f64, InputError> {
     Ok(int / ext)
 }
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "plastic",
     name: "Smooth plastic (Mitsuba 3)",
@@ -154,7 +160,9 @@ pub fn diffuse_fresnel_exact(eta: f64) -> f64 {
 /// `OfScalar` factor that ignores x because it is not a stored spectrum).
 #[derive(Clone, Debug)]
 pub struct NonlinearDiffuse {
+    /// The diffuse base's reflectance ρ(λ).
     pub rho: Spectrum,
+    /// F_dr, the coating's internal diffuse Fresnel reflectance.
     pub r_int: f64,
 }
 
@@ -180,6 +188,7 @@ pub struct Plastic {
 }
 
 impl Plastic {
+    /// The model with relative index `eta`, diffuse base `rho`, specular factor `ks`, the `nonlinear` option and internal diffuse reflectance `fdr`.
     pub fn new(eta: f64, rho: Spectrum, ks: Spectrum, nonlinear: bool, fdr: f64) -> Self {
         let term = if nonlinear {
             Term::of_scalar("diffuse", Arc::new(NonlinearDiffuse { rho: rho.clone(), r_int: fdr }))

@@ -90,6 +90,7 @@ use crate::spectrum::Spectrum;
 /// Smallest cosθ a direction is evaluated at.
 pub const MIN_COS: f64 = 1e-6;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "poulin-fournier",
     name: "Poulin-Fournier (parallel cylinders)",
@@ -296,6 +297,7 @@ fn cos_cos_integral(i: &Proj, o: &Proj, p: f64, q: f64) -> f64 {
 }
 
 impl PoulinFournier {
+    /// The model with cylinder height `h`, spacing `d`, the cylinders' axis angle, the base albedo, the specular weight `ks` and the Phong exponent `alpha`.
     pub fn new(h: f64, d: f64, axis_rad: f64, albedo: Spectrum, ks: Spectrum, alpha: f64) -> Self {
         let diffuse = Diffuse { rho: albedo.clone(), scale: std::f32::consts::FRAC_1_PI };
         let conserves = max_albedo_sum(Some(&diffuse), &ks) <= 1.0;

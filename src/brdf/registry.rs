@@ -60,10 +60,13 @@ impl MetalUse {
 /// A parameter's default.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ParamDefault {
+    /// A number.
     Float(f64),
     /// A constant spectrum.
     Spectrum(f64),
+    /// One of the parameter's options.
     Choice(&'static str),
+    /// A boolean.
     Bool(bool),
     /// A metal id.
     Metal(&'static str),
@@ -74,8 +77,11 @@ pub enum ParamDefault {
 /// One parameter of a model.
 #[derive(Clone, Copy, Debug)]
 pub struct ParamSpec {
+    /// Name as in scenes and `--set`.
     pub name: &'static str,
+    /// What kind of value it takes.
     pub kind: ParamKind,
+    /// The value when not given.
     pub default: ParamDefault,
     /// Unit, or `1` for dimensionless.
     pub unit: &'static str,
@@ -86,6 +92,7 @@ pub struct ParamSpec {
 }
 
 impl ParamSpec {
+    /// A number parameter.
     pub const fn float(
         name: &'static str,
         default: f64,
@@ -96,6 +103,7 @@ impl ParamSpec {
         ParamSpec { name, kind: ParamKind::Float, default: ParamDefault::Float(default), unit, range, doc }
     }
 
+    /// A spectrum parameter (dimensionless) with a constant default.
     pub const fn spectrum(name: &'static str, default: f64, range: (f64, f64), doc: &'static str) -> Self {
         ParamSpec {
             name,
@@ -107,6 +115,7 @@ impl ParamSpec {
         }
     }
 
+    /// A parameter that takes one of `options`.
     pub const fn choice(
         name: &'static str,
         options: &'static [&'static str],
@@ -135,6 +144,7 @@ impl ParamSpec {
         }
     }
 
+    /// The same parameter with no default: absent unless given.
     pub const fn optional(mut self) -> Self {
         self.default = ParamDefault::Optional;
         self
@@ -155,10 +165,15 @@ impl ParamSpec {
 /// A parameter value, already resolved (spectra parsed, metal tables loaded).
 #[derive(Clone, Debug)]
 pub enum ParamValue {
+    /// A number.
     Float(f64),
+    /// A spectrum.
     Spectrum(Spectrum),
+    /// A choice, as its text.
     Text(String),
+    /// A boolean.
     Bool(bool),
+    /// A loaded metal (complex index of refraction).
     Metal(Arc<ComplexIor>),
 }
 
@@ -247,6 +262,7 @@ impl Params {
         Ok(Params { values, given: explicit })
     }
 
+    /// Does `name` have a value (given or default)?
     pub fn has(&self, name: &str) -> bool {
         self.values.contains_key(name)
     }
@@ -256,6 +272,7 @@ impl Params {
         self.given.contains(&name)
     }
 
+    /// The number `name` (a constant spectrum counts); panics if it is another kind.
     pub fn float(&self, name: &str) -> f64 {
         match self.values.get(name) {
             Some(ParamValue::Float(v)) => *v,
@@ -264,10 +281,12 @@ impl Params {
         }
     }
 
+    /// The spectrum `name`; panics if it is unset or another kind.
     pub fn spectrum(&self, name: &str) -> Spectrum {
         self.spectrum_opt(name).unwrap_or_else(|| panic!("parameter `{name}` is not set"))
     }
 
+    /// The spectrum `name` (a number counts as a constant spectrum), or None when unset.
     pub fn spectrum_opt(&self, name: &str) -> Option<Spectrum> {
         match self.values.get(name) {
             Some(ParamValue::Spectrum(s)) => Some(s.clone()),
@@ -277,6 +296,7 @@ impl Params {
         }
     }
 
+    /// The choice `name`; panics if it is another kind.
     pub fn choice(&self, name: &str) -> &str {
         match self.values.get(name) {
             Some(ParamValue::Text(s)) => s,
@@ -284,6 +304,7 @@ impl Params {
         }
     }
 
+    /// The boolean `name`; panics if it is another kind.
     pub fn bool(&self, name: &str) -> bool {
         match self.values.get(name) {
             Some(ParamValue::Bool(b)) => *b,
@@ -291,6 +312,7 @@ impl Params {
         }
     }
 
+    /// The metal `name`, or None when unset.
     pub fn metal(&self, name: &str) -> Option<Arc<ComplexIor>> {
         match self.values.get(name) {
             Some(ParamValue::Metal(m)) => Some(m.clone()),
@@ -367,6 +389,7 @@ pub struct ModelInfo {
     pub citation: &'static str,
     /// One line: what the model is.
     pub summary: &'static str,
+    /// The model's parameters.
     pub params: &'static [ParamSpec],
     /// Build an instance from validated parameters.
     pub build: fn(&Params) -> Result<Arc<dyn Brdf>, InputError>,

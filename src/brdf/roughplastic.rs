@@ -46,6 +46,7 @@ use crate::spectrum::Spectrum;
 /// Table resolution (Mitsuba's `MI_ROUGH_TRANSMITTANCE_RES`).
 pub const TABLE_RES: usize = 64;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "roughplastic",
     name: "Rough plastic (Mitsuba 3)",
@@ -99,6 +100,7 @@ pub struct RoughPlastic {
 }
 
 impl RoughPlastic {
+    /// The model from its parameters (see [`INFO`]).
     pub fn new(
         ndf: Ndf,
         eta: f64,

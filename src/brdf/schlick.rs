@@ -89,6 +89,7 @@ pub fn fresnel_schlick_f32(f0: f32, cos: f32) -> f32 {
 /// Smallest roughness for which prism claims energy conservation (see the module docs).
 pub const R_MIN_CONSERVING: f64 = 0.2;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "schlick",
     name: "Schlick 1994",
@@ -136,6 +137,7 @@ pub struct Schlick {
 }
 
 impl Schlick {
+    /// The model with colour `c`, roughness `r` and isotropy `p`.
     pub fn new(c: Spectrum, r: f64, p: f64) -> Self {
         let terms = [
             Term::spectrum("reflection-factor", c.clone()),

@@ -23,6 +23,7 @@ use super::{Brdf, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, 
 use crate::error::InputError;
 use crate::spectrum::ComplexIor;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "smooth-conductor",
     name: "Smooth conductor (mirror)",
@@ -53,6 +54,7 @@ pub struct SmoothConductor {
 }
 
 impl SmoothConductor {
+    /// A perfectly smooth conductor of index `ior`.
     pub fn new(ior: Arc<ComplexIor>) -> Self {
         SmoothConductor { fresnel: Arc::new(ConductorFresnel::new(ior)) }
     }

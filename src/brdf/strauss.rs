@@ -52,11 +52,14 @@ use crate::spectrum::Spectrum;
 
 /// Strauss's constants.
 pub const K_F: f64 = 1.12;
+/// Strauss's k_g (Fresnel-like curve).
 pub const K_G: f64 = 1.01;
+/// Strauss's k_j (the off-specular peak).
 pub const K_J: f64 = 0.1;
 /// Largest highlight exponent h (reached for s ≥ 1 − 3·10⁻⁷).
 pub const H_MAX: f64 = 1e7;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "strauss",
     name: "Strauss 1990",
@@ -138,6 +141,7 @@ pub struct Strauss {
 }
 
 impl Strauss {
+    /// The model with `color`, smoothness `s`, metalness `m` and transparency `t`.
     pub fn new(color: Spectrum, s: f64, m: f64, t: f64) -> Self {
         let rd = (1.0 - s * s * s) * (1.0 - t);
         let d = 1.0 - m * s;

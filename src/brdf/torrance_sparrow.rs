@@ -31,6 +31,7 @@ use super::{Brdf, ModelInfo, ParamSpec, Params, Term, TermWeight, both_above};
 use crate::error::InputError;
 use crate::spectrum::Spectrum;
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "torrance-sparrow",
     name: "Torrance-Sparrow",
@@ -79,6 +80,7 @@ pub fn normalisation(c: f64) -> f64 {
 }
 
 impl TorranceSparrow {
+    /// The model with facet slope constant `c`, index η(λ), specular weight `ks` and diffuse reflectance `rd`.
     pub fn new(c: f64, eta: Spectrum, ks: f64, rd: Spectrum) -> Self {
         let mut terms = vec![match eta.as_constant() {
             Some(_) => Term::spectrum("specular", Spectrum::Constant(1.0)),

@@ -64,6 +64,7 @@ pub enum Variant {
 
 const VARIANTS: &[&str] = &["ward1992", "dur2006", "gmd2010"];
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "ward",
     name: "Ward 1992 (anisotropic)",
@@ -126,6 +127,7 @@ pub struct Ward {
 }
 
 impl Ward {
+    /// The model with diffuse `rho_d`, specular `rho_s`, roughnesses `alpha_x`, `alpha_y` and normalisation `variant`.
     pub fn new(rho_d: Spectrum, rho_s: Spectrum, alpha_x: f64, alpha_y: f64, variant: Variant) -> Self {
         let max_sum = (0..N_1NM)
             .map(|i| {
@@ -138,6 +140,7 @@ impl Ward {
         Ward { rho_d, rho_s, alpha_x, alpha_y, variant, conserves, terms }
     }
 
+    /// Which normalisation the model uses.
     pub fn variant(&self) -> Variant {
         self.variant
     }

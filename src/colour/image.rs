@@ -28,12 +28,16 @@ pub const LIT_Y: f64 = 1e-3;
 /// A borrowed linear-sRGB image: `pixels[y * width + x]`.
 #[derive(Clone, Copy, Debug)]
 pub struct RgbImageView<'a> {
+    /// Width in pixels.
     pub width: usize,
+    /// Height in pixels.
     pub height: usize,
+    /// Row-major linear sRGB pixels, top row first.
     pub pixels: &'a [[f32; 3]],
 }
 
 impl<'a> RgbImageView<'a> {
+    /// A view of `pixels` as a `width` × `height` image.
     pub fn new(width: usize, height: usize, pixels: &'a [[f32; 3]]) -> Self {
         RgbImageView { width, height, pixels }
     }
@@ -42,7 +46,9 @@ impl<'a> RgbImageView<'a> {
 /// The statistics of conventions §5.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DeltaEStats {
+    /// Width in pixels.
     pub width: usize,
+    /// Height in pixels.
     pub height: usize,
     /// Number of lit pixels (reference Y > 1e-3).
     pub lit: usize,

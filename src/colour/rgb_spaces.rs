@@ -41,6 +41,7 @@ impl Cat {
         DMat3::from_cols_array_2d(&r).transpose()
     }
 
+    /// The name `parse` accepts.
     pub fn id(self) -> &'static str {
         match self {
             Cat::Bradford => "bradford",
@@ -48,6 +49,7 @@ impl Cat {
         }
     }
 
+    /// Parse `bradford` or `cat02` (any case).
     pub fn parse(s: &str) -> Result<Self, InputError> {
         match s.to_ascii_lowercase().as_str() {
             "bradford" => Ok(Cat::Bradford),
@@ -87,8 +89,10 @@ pub enum RgbSpace {
 }
 
 impl RgbSpace {
+    /// Every space, sRGB first.
     pub const ALL: [RgbSpace; 4] = [RgbSpace::Srgb, RgbSpace::Rec2020, RgbSpace::DisplayP3, RgbSpace::AcesCg];
 
+    /// The name `parse` accepts.
     pub fn id(self) -> &'static str {
         match self {
             RgbSpace::Srgb => "srgb",
@@ -98,6 +102,7 @@ impl RgbSpace {
         }
     }
 
+    /// Parse a space name (`srgb`, `rec2020`, `display-p3`, `acescg`).
     pub fn parse(s: &str) -> Result<Self, InputError> {
         RgbSpace::ALL.iter().copied().find(|r| r.id().eq_ignore_ascii_case(s)).ok_or_else(|| {
             InputError::msg(format!("unknown RGB space `{s}`"))

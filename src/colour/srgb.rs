@@ -24,11 +24,13 @@ pub const SRGB_TO_XYZ: DMat3 = DMat3::from_cols_array(&[
 pub const D65_XY: [f64; 2] = [0.3127, 0.3290];
 
 #[inline]
+/// XYZ (Y_white = 1) → linear sRGB by [`XYZ_TO_SRGB`].
 pub fn xyz_to_linear_srgb(xyz: Xyz) -> LinearRgb {
     XYZ_TO_SRGB * xyz
 }
 
 #[inline]
+/// Linear sRGB → XYZ by [`SRGB_TO_XYZ`].
 pub fn linear_srgb_to_xyz(rgb: LinearRgb) -> Xyz {
     SRGB_TO_XYZ * rgb
 }
@@ -47,10 +49,12 @@ pub fn decode(v: f64) -> f64 {
     if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
+/// [`encode`] on each channel.
 pub fn encode_rgb(rgb: LinearRgb) -> DVec3 {
     DVec3::new(encode(rgb.x), encode(rgb.y), encode(rgb.z))
 }
 
+/// [`decode`] on each channel.
 pub fn decode_rgb(rgb: DVec3) -> LinearRgb {
     DVec3::new(decode(rgb.x), decode(rgb.y), decode(rgb.z))
 }

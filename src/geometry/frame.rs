@@ -4,9 +4,13 @@
 use glam::Vec3;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+/// An orthonormal frame (x = tangent, y = bitangent, z = normal); `to_local` and `to_world` convert directions.
 pub struct Frame {
+    /// Tangent.
     pub x: Vec3,
+    /// Bitangent.
     pub y: Vec3,
+    /// Normal.
     pub z: Vec3,
 }
 

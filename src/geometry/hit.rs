@@ -23,15 +23,25 @@ use super::ray::{Ray, offset_ray_origin, spawn_ray, spawn_ray_to};
 ///   triangle's vertices 0, 1, 2 (`(1, 0, 0)` for analytic shapes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
+    /// Ray parameter of the hit.
     pub t: f32,
+    /// Hit point (world space).
     pub p: Vec3,
+    /// Conservative absolute error bound of `p` per axis (for offsetting new rays).
     pub p_error: Vec3,
+    /// Geometric normal (unit, on the side the surface faces).
     pub ng: Vec3,
+    /// Shading normal (unit; interpolated vertex normal or analytic normal).
     pub ns: Vec3,
+    /// Surface (u, v) coordinates.
     pub uv: Vec2,
+    /// ∂p/∂u (the tangent direction of the shading frame).
     pub dpdu: Vec3,
+    /// Index of the shape that was hit.
     pub object: u32,
+    /// Triangle index inside a mesh (0 for analytic shapes).
     pub primitive: u32,
+    /// Barycentric weights of the triangle's vertices 0, 1, 2.
     pub bary: Vec3,
 }
 

@@ -21,6 +21,7 @@ use crate::error::InputError;
 pub struct TriangleMesh {
     /// Where the mesh came from (file name or a label), for messages.
     pub name: String,
+    /// Vertex positions (world space).
     pub positions: Vec<Vec3>,
     /// Unit per-vertex normals, when the source had them.
     pub normals: Option<Vec<Vec3>>,
@@ -174,6 +175,7 @@ impl TriangleMesh {
         self
     }
 
+    /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len()
     }

@@ -28,9 +28,13 @@ pub const SHADOW_EPSILON: f32 = 1e-4;
 /// units of `d` (a shadow ray toward a point uses the whole segment as `d`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ray {
+    /// Origin.
     pub o: Vec3,
+    /// Direction (not necessarily unit).
     pub d: Vec3,
+    /// Smallest ray parameter that counts as a hit.
     pub t_min: f32,
+    /// Largest ray parameter that counts as a hit.
     pub t_max: f32,
 }
 

@@ -31,15 +31,20 @@ use crate::error::InputError;
 /// Which canonical surface an [`AnalyticShape`] is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShapeKind {
+    /// Unit sphere at the origin.
     Sphere,
+    /// The square [−1, 1]² in z = 0, normal +z.
     Rectangle,
+    /// The unit disk in z = 0, normal +z.
     Disk,
+    /// The plane z = 0, normal +z (infinite).
     Plane,
 }
 
 /// An analytic surface with its object-to-world transform.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AnalyticShape {
+    /// Which canonical surface.
     pub kind: ShapeKind,
     to_world: Transform,
     flip: bool,
@@ -81,6 +86,7 @@ impl AnalyticShape {
         self
     }
 
+    /// The object-to-world transform.
     pub fn to_world(&self) -> &Transform {
         &self.to_world
     }

@@ -35,6 +35,7 @@ fn finite3(v: DVec3, what: &str) -> Result<(), InputError> {
 }
 
 impl Transform {
+    /// The identity.
     pub const IDENTITY: Transform = Transform { m: DMat4::IDENTITY, m_inv: DMat4::IDENTITY };
 
     /// From a matrix and its inverse, checking that the matrix is affine, finite and invertible
@@ -65,6 +66,7 @@ impl Transform {
         Self::from_dmat4(DMat4::from_cols_array_2d(&rows).transpose())
     }
 
+    /// Translation by `t` (finite).
     pub fn translate(t: DVec3) -> Result<Self, InputError> {
         finite3(t, "translation")?;
         Ok(Transform { m: DMat4::from_translation(t), m_inv: DMat4::from_translation(-t) })
@@ -117,18 +119,22 @@ impl Transform {
         *next * *self
     }
 
+    /// The inverse transform.
     pub fn inverse(&self) -> Transform {
         Transform { m: self.m_inv, m_inv: self.m }
     }
 
+    /// The matrix (object → world).
     pub fn matrix(&self) -> &DMat4 {
         &self.m
     }
 
+    /// The inverse matrix (world → object).
     pub fn inverse_matrix(&self) -> &DMat4 {
         &self.m_inv
     }
 
+    /// Is this exactly the identity?
     pub fn is_identity(&self) -> bool {
         self.m == DMat4::IDENTITY
     }
@@ -139,11 +145,13 @@ impl Transform {
     }
 
     #[inline]
+    /// Transform a point (f64).
     pub fn point_f64(&self, p: DVec3) -> DVec3 {
         self.m.transform_point3(p)
     }
 
     #[inline]
+    /// Transform a direction (f64; no translation).
     pub fn vector_f64(&self, v: DVec3) -> DVec3 {
         self.m.transform_vector3(v)
     }
@@ -157,11 +165,13 @@ impl Transform {
     }
 
     #[inline]
+    /// Transform a point.
     pub fn point(&self, p: Vec3) -> Vec3 {
         self.point_f64(p.as_dvec3()).as_vec3()
     }
 
     #[inline]
+    /// Transform a direction (no translation).
     pub fn vector(&self, v: Vec3) -> Vec3 {
         self.vector_f64(v.as_dvec3()).as_vec3()
     }

@@ -26,6 +26,7 @@ pub struct WatertightRay {
 
 impl WatertightRay {
     #[inline]
+    /// Prepare `ray` for watertight intersection (Woop et al. 2013): the dominant axis and shear.
     pub fn new(ray: &Ray) -> Self {
         let d = ray.d;
         let a = d.abs();
@@ -53,7 +54,9 @@ impl WatertightRay {
 /// A hit on one triangle: `t` and the barycentric weights of v0, v1, v2.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriangleHit {
+    /// Ray parameter of the hit.
     pub t: f32,
+    /// Barycentric weights of v0, v1, v2.
     pub b: [f32; 3],
 }
 

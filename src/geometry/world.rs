@@ -19,7 +19,9 @@ use super::triangle::hit_point;
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub enum Shape {
+    /// An analytic surface.
     Analytic(AnalyticShape),
+    /// A triangle mesh.
     Mesh(TriangleMesh),
 }
 
@@ -84,6 +86,7 @@ impl World {
         World { shapes, analytic, bvh, stats }
     }
 
+    /// The shapes, in the order they were given.
     pub fn shapes(&self) -> &[Shape] {
         &self.shapes
     }
@@ -96,6 +99,7 @@ impl World {
         }
     }
 
+    /// Build statistics (BVH, degenerate triangles).
     pub fn stats(&self) -> &WorldStats {
         &self.stats
     }

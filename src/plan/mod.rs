@@ -48,7 +48,12 @@ pub enum TermHow {
     /// XYZ(x) table per light shape; per pixel: geometric × lookup.
     Table,
     /// K nodes per light shape; per pixel: K evaluations of the term.
-    Quadrature { k: usize, sweep_de: f64 },
+    Quadrature {
+        /// Nodes per light shape.
+        k: usize,
+        /// The ΔE00 the node-count sweep reached with `k` nodes.
+        sweep_de: f64,
+    },
     /// No factorisation: every lane per λ (the per-wavelength modes).
     PerWavelength,
 }
@@ -56,7 +61,9 @@ pub enum TermHow {
 /// One term of one material.
 #[derive(Clone, Debug)]
 pub struct TermPlan {
+    /// The term's name (as [`crate::brdf::Term::name`]).
     pub name: &'static str,
+    /// How it is evaluated.
     pub how: TermHow,
     /// What the spectral factor is (`ρ(λ)`, `conductor-fresnel(Cu)`, `λ inside the lobe`).
     pub factor: String,
@@ -105,8 +112,11 @@ pub fn delta_plan(scene: &Scene, brdf: &dyn crate::brdf::Brdf) -> Option<DeltaPl
 /// One material.
 #[derive(Clone, Debug)]
 pub struct MaterialPlan {
+    /// The material's name in the scene.
     pub name: String,
+    /// Its BRDF model id.
     pub model: &'static str,
+    /// One plan per additive term of the BRDF.
     pub terms: Vec<TermPlan>,
     /// The mirror delta lobe, if the model has one ([`delta_plan`]): rendered for point lights
     /// with a radius, not rendered (delta × delta) for the others.
@@ -118,20 +128,28 @@ pub struct MaterialPlan {
 /// A distinct light spectrum shape.
 #[derive(Clone, Debug)]
 pub struct ShapeEntry {
+    /// A readable name (`d65×3`: the spectrum and how many lights share it).
     pub name: String,
+    /// Hash of the normalised shape (lights with equal keys share precomputed tables).
     pub key: u64,
+    /// Indices of the lights of this shape.
     pub lights: Vec<usize>,
 }
 
 /// The plan.
 #[derive(Clone, Debug)]
 pub struct Plan {
+    /// The scene's file name.
     pub source: String,
+    /// The spectral mode the plan is for.
     pub mode: SpectralMode,
+    /// The colour-matching functions.
     pub observer: Observer,
+    /// The distinct normalised light spectrum shapes.
     pub shapes: Vec<ShapeEntry>,
     /// Light index → index into `shapes`.
     pub light_shape: Vec<usize>,
+    /// One plan per material, in scene order.
     pub materials: Vec<MaterialPlan>,
     /// `shadows[object][light]`: shadow rays needed (see [`shadows`]).
     pub shadows: Vec<Vec<bool>>,
@@ -143,8 +161,11 @@ pub struct Plan {
     pub sphere_segments: Option<u32>,
     /// Shading mode of every object.
     pub shading: Vec<crate::scene::ShadingMode>,
+    /// Spectral tables parsed while loading (ids or files).
     pub tables_loaded: Vec<String>,
+    /// Largest XYZ error allowed of a precomputed XYZ(x) table.
     pub table_tolerance: f64,
+    /// Target ΔE00 that chooses quadrature node counts.
     pub quadrature_target_de: f64,
     /// Per-λ evaluations spent choosing quadrature node counts.
     pub sweep_per_wavelength_evaluations: u64,

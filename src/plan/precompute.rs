@@ -59,6 +59,7 @@ pub struct Precomputed {
     /// `spikes[material][shape]`: XYZ(x) of ρ_s(x, λ)·S_norm(λ) for a material's mirror delta
     /// lobe, for the light shapes of lights with a radius (`None` elsewhere).
     pub spikes: Vec<Vec<Option<Arc<XyzTable>>>>,
+    /// What the precomputation cost (tables, nodes, bytes, evaluations).
     pub stats: Precompute,
 }
 

@@ -68,7 +68,10 @@ pub const MITSUBA_STEPS: usize = 1000;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Reduction {
     /// A BSDF spectrum: D65-weighted; `bounded` clamps to [0, 1].
-    Reflectance { bounded: bool },
+    Reflectance {
+        /// Clamp the result to [0, 1].
+        bounded: bool,
+    },
     /// Conductor η or k by material name: equal-energy, unbounded.
     Ior,
     /// An emitter spectrum: equal-energy, unbounded; a D65 shape is white.
@@ -137,8 +140,11 @@ fn d65_multiple(s: &Spectrum) -> Option<f64> {
 /// The reduced colour, whether clamping changed it, and how it was obtained.
 #[derive(Clone, Debug)]
 pub struct Reduced {
+    /// Linear sRGB.
     pub rgb: DVec3,
+    /// Whether clamping to [0, 1] changed it.
     pub clamped: bool,
+    /// How it was obtained (for the notes).
     pub how: &'static str,
 }
 
@@ -211,6 +217,7 @@ pub struct RgbPlan {
     pub notes: Vec<String>,
     /// Spectra reduced and the spectral evaluations that cost.
     pub reductions: u64,
+    /// Spectral evaluations those reductions cost.
     pub reduction_evaluations: u64,
 }
 

@@ -24,13 +24,18 @@ use crate::scene::{LightKind, Scene, ShapeDesc};
 /// World-space extent of an object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Bounds {
+    /// A sphere of centre `c` and radius `r`.
     Sphere {
+        /// Centre.
         c: DVec3,
+        /// Radius.
         r: f64,
     },
     /// An infinite plane through `p` with unit normal `n`.
     Plane {
+        /// A point on the plane.
         p: DVec3,
+        /// Unit normal.
         n: DVec3,
     },
     /// Unknown extent (always may block, may be blocked).

@@ -82,10 +82,12 @@ impl XyzTable {
         }
     }
 
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.values.len()
     }
 
+    /// Has the table no samples?
     pub fn is_empty(&self) -> bool {
         self.values.is_empty()
     }

@@ -88,6 +88,7 @@ impl Sweep {
 /// What to measure.
 #[derive(Clone, Debug)]
 pub struct Options {
+    /// The curves to measure.
     pub sweeps: Vec<Sweep>,
     /// A curve stops before a step whose predicted time (last × cost ratio) exceeds this.
     pub max_seconds: f64,
@@ -97,6 +98,7 @@ pub struct Options {
     pub fixed_spp: u32,
     /// Samples per pixel of the rendered references.
     pub ref_spp: u32,
+    /// Worker threads (default: all cores).
     pub threads: Option<usize>,
     /// A reference read from a file (linear sRGB, the scene's size) instead of the first render.
     pub reference: Option<LinearImage>,
@@ -105,33 +107,48 @@ pub struct Options {
 /// One measured point.
 #[derive(Clone, Debug)]
 pub struct Row {
+    /// The spectral mode of the renders.
     pub mode: String,
+    /// The curve's name ([`Sweep::name`]).
     pub sweep: String,
+    /// The swept parameter (spp, K or Δλ).
     pub param: u32,
+    /// Samples per pixel.
     pub spp: u32,
     /// Median wall time of `render::render`.
     pub seconds: f64,
     /// Median `seconds.render` (the pixel loop).
     pub pixel_seconds: f64,
+    /// Renders timed (the medians are over these).
     pub runs: usize,
+    /// Error against the pixel-integrated reference.
     pub total: DeltaEStats,
+    /// Error against the same-samples `grid:1` reference (spectral error only).
     pub spectral: DeltaEStats,
+    /// Error of the same-samples reference against the pixel-integrated one (pixel-footprint error).
     pub footprint: DeltaEStats,
 }
 
 /// The whole measurement.
 #[derive(Clone, Debug)]
 pub struct Report {
+    /// The scene's file name.
     pub scene: String,
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
+    /// Worker threads used.
     pub threads: usize,
+    /// Samples per pixel of the references.
     pub ref_spp: u32,
     /// Where the reference came from (`grid:1 at N spp, seed S` or the file).
     pub reference: String,
+    /// Seconds the reference took.
     pub reference_seconds: f64,
     /// The reference against a second one of another seed.
     pub noise: DeltaEStats,
+    /// One row per measured point.
     pub rows: Vec<Row>,
 }
 

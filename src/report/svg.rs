@@ -7,12 +7,14 @@ use std::fmt::Write;
 /// One curve.
 #[derive(Clone, Debug)]
 pub struct Series {
+    /// Legend text.
     pub label: String,
     /// Any SVG colour, e.g. `#1f77b4`.
     pub colour: String,
     /// Polar plots: (angle from the normal in degrees, positive to the right; radius ≥ 0).
     /// Line plots: (x, y).
     pub points: Vec<(f64, f64)>,
+    /// Draw dashed.
     pub dashed: bool,
 }
 
@@ -21,18 +23,24 @@ pub struct Series {
 pub struct Ray {
     /// Angle from the normal in degrees, positive to the right.
     pub angle_deg: f64,
+    /// Text beside the ray.
     pub label: String,
     /// Drawn as an arrow pointing at the origin (incident light) rather than away from it.
     pub incoming: bool,
+    /// Draw dashed.
     pub dashed: bool,
 }
 
 /// A polar plot on the upper half-plane.
 #[derive(Clone, Debug, Default)]
 pub struct PolarPlot {
+    /// Title line.
     pub title: String,
+    /// Second line under the title.
     pub subtitle: String,
+    /// The curves.
     pub series: Vec<Series>,
+    /// Directions drawn from the origin (incident and outgoing).
     pub rays: Vec<Ray>,
     /// Outer radius; default: the largest radius of the series, rounded up to a tick.
     pub r_max: Option<f64>,
@@ -43,11 +51,17 @@ pub struct PolarPlot {
 /// An x–y line plot.
 #[derive(Clone, Debug, Default)]
 pub struct LinePlot {
+    /// Title line.
     pub title: String,
+    /// Label of the x axis.
     pub x_label: String,
+    /// Label of the y axis.
     pub y_label: String,
+    /// The curves.
     pub series: Vec<Series>,
+    /// Logarithmic x axis.
     pub log_x: bool,
+    /// Logarithmic y axis.
     pub log_y: bool,
 }
 
@@ -172,6 +186,7 @@ fn path(out: &mut String, pts: &[(f64, f64)], colour: &str, dashed: bool) {
 }
 
 impl PolarPlot {
+    /// The plot as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let mut out = String::new();
         header(&mut out, &self.title, &self.subtitle);
@@ -290,6 +305,7 @@ impl PolarPlot {
 }
 
 impl LinePlot {
+    /// The plot as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let mut out = String::new();
         header(&mut out, &self.title, "");

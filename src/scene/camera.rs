@@ -11,14 +11,20 @@ use crate::error::InputError;
 /// Which image extent `fov` spans (Mitsuba's `fov_axis`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum FovAxis {
+    /// The horizontal extent (default).
     X,
+    /// The vertical extent.
     Y,
+    /// The diagonal.
     Diagonal,
+    /// The smaller of width and height.
     Smaller,
+    /// The larger of width and height.
     Larger,
 }
 
 impl FovAxis {
+    /// Parse `x`, `y`, `diagonal`, `smaller` or `larger`.
     pub fn parse(s: &str) -> Result<Self, InputError> {
         match s {
             "x" => Ok(FovAxis::X),
@@ -33,16 +39,26 @@ impl FovAxis {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+/// How the camera projects.
 pub enum Projection {
     /// `fov` in degrees along `axis`.
-    Perspective { fov_deg: f64, axis: FovAxis },
+    Perspective {
+        /// Field of view in degrees, in (0, 180).
+        fov_deg: f64,
+        /// The image extent the field of view spans.
+        axis: FovAxis,
+    },
     /// The view spans `width` world units horizontally (height follows the aspect ratio).
-    Orthographic { width: f64 },
+    Orthographic {
+        /// Width of the view in world units.
+        width: f64,
+    },
 }
 
 /// A pinhole or orthographic camera.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
+    /// Centre of projection (world space).
     pub position: DVec3,
     /// Unit viewing direction.
     pub forward: DVec3,
@@ -50,8 +66,11 @@ pub struct Camera {
     pub up: DVec3,
     /// Unit `forward × up`: the image's +x.
     pub right: DVec3,
+    /// Perspective or orthographic.
     pub projection: Projection,
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
 }
 

@@ -41,6 +41,7 @@ pub fn rgb_spectrum(rgb: [f64; 3], role: Role) -> Result<Spectrum, InputError> {
 /// Where relative file names are resolved, and a record of tables read.
 #[derive(Debug, Default)]
 pub struct SpectrumContext {
+    /// Directory that relative spectrum files are resolved from.
     pub base_dir: PathBuf,
     /// Ids / files of spectral tables parsed while loading (conventions §6 `tables_loaded`).
     pub loaded: Vec<String>,
@@ -49,6 +50,7 @@ pub struct SpectrumContext {
 }
 
 impl SpectrumContext {
+    /// A context resolving files from `base_dir`, nothing loaded yet.
     pub fn new(base_dir: impl Into<PathBuf>) -> Self {
         SpectrumContext { base_dir: base_dir.into(), loaded: Vec::new(), metals: Default::default() }
     }

@@ -14,10 +14,12 @@ pub const BOLTZMANN_K: f64 = 1.380_649e-23;
 /// A black body at `kelvin`; `eval` is spectral radiance in W m⁻² sr⁻¹ nm⁻¹.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Blackbody {
+    /// Temperature in kelvin.
     pub kelvin: f64,
 }
 
 impl Blackbody {
+    /// A black body at `kelvin` (None unless finite and positive).
     pub fn new(kelvin: f64) -> Option<Self> {
         (kelvin.is_finite() && kelvin > 0.0).then_some(Blackbody { kelvin })
     }

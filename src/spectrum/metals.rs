@@ -253,6 +253,7 @@ pub struct Library {
 }
 
 impl Library {
+    /// An empty library: no table parsed yet.
     pub fn new() -> Self {
         Self::default()
     }

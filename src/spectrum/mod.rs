@@ -59,6 +59,7 @@ pub enum Spectrum {
 }
 
 impl Spectrum {
+    /// A tabulated spectrum.
     pub fn tabulated(t: Tabulated) -> Self {
         Spectrum::Tabulated(Arc::new(t))
     }

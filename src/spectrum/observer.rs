@@ -32,6 +32,7 @@ impl Observer {
         }
     }
 
+    /// Parse `cie1931-2` or `cie1964-10`.
     pub fn parse(s: &str) -> Result<Self, InputError> {
         match s {
             "cie1931-2" => Ok(Observer::Cie1931_2),

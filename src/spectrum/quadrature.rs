@@ -140,6 +140,7 @@ impl QuadratureRule {
         self.nodes.len()
     }
 
+    /// Has the rule no nodes?
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }

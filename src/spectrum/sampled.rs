@@ -50,19 +50,23 @@ impl<const N: usize> Default for SampledSpectrum<N> {
 }
 
 impl<const N: usize> SampledSpectrum<N> {
+    /// Every lane `v`.
     pub const fn splat(v: f32) -> Self {
         SampledSpectrum([v; N])
     }
 
+    /// Every lane 0.
     pub const fn zero() -> Self {
         SampledSpectrum([0.0; N])
     }
 
+    /// Lane i is `f(i)`.
     pub fn from_fn(f: impl FnMut(usize) -> f32) -> Self {
         SampledSpectrum(std::array::from_fn(f))
     }
 
     #[inline]
+    /// `f` on every lane.
     pub fn map(self, mut f: impl FnMut(f32) -> f32) -> Self {
         let mut o = self.0;
         for v in &mut o {
@@ -71,30 +75,37 @@ impl<const N: usize> SampledSpectrum<N> {
         SampledSpectrum(o)
     }
 
+    /// The largest lane.
     pub fn max_value(&self) -> f32 {
         self.0.iter().copied().fold(f32::NEG_INFINITY, f32::max)
     }
 
+    /// The smallest lane.
     pub fn min_value(&self) -> f32 {
         self.0.iter().copied().fold(f32::INFINITY, f32::min)
     }
 
+    /// Are all lanes finite?
     pub fn is_finite(&self) -> bool {
         self.0.iter().all(|v| v.is_finite())
     }
 
+    /// Are all lanes 0?
     pub fn is_zero(&self) -> bool {
         self.0.iter().all(|&v| v == 0.0)
     }
 
+    /// Square root per lane.
     pub fn sqrt(self) -> Self {
         self.map(f32::sqrt)
     }
 
+    /// exp per lane.
     pub fn exp(self) -> Self {
         self.map(f32::exp)
     }
 
+    /// Clamp every lane to [lo, hi].
     pub fn clamp(self, lo: f32, hi: f32) -> Self {
         self.map(|v| v.clamp(lo, hi))
     }
@@ -104,10 +115,12 @@ impl<const N: usize> SampledSpectrum<N> {
         SampledSpectrum(std::array::from_fn(|i| if d.0[i] != 0.0 { self.0[i] / d.0[i] } else { 0.0 }))
     }
 
+    /// The lanes.
     pub fn as_slice(&self) -> &[f32] {
         &self.0
     }
 
+    /// The lanes, mutable.
     pub fn as_mut_slice(&mut self) -> &mut [f32] {
         &mut self.0
     }

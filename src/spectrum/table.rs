@@ -17,6 +17,7 @@ pub struct Table {
 }
 
 impl Table {
+    /// The column named `name`, if any.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.names.iter().position(|n| n == name).map(|j| self.columns[j].as_slice())
     }

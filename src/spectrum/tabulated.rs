@@ -53,18 +53,22 @@ impl Tabulated {
         Ok(Tabulated { lambda, value, rule })
     }
 
+    /// The wavelengths (nm), ascending.
     pub fn lambda(&self) -> &[f64] {
         &self.lambda
     }
 
+    /// The values at those wavelengths.
     pub fn values(&self) -> &[f64] {
         &self.value
     }
 
+    /// What happens outside the table.
     pub fn rule(&self) -> OutOfRange {
         self.rule
     }
 
+    /// The tabulated range (first, last wavelength).
     pub fn range(&self) -> (f64, f64) {
         (self.lambda[0], *self.lambda.last().unwrap())
     }

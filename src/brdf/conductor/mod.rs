@@ -51,12 +51,14 @@ pub struct Polarized<T> {
 }
 
 impl Polarized<f64> {
+    /// The unpolarised reflectance (R_s + R_p) / 2.
     pub fn unpolarized(self) -> f64 {
         0.5 * (self.rs + self.rp)
     }
 }
 
 impl Polarized<f32> {
+    /// The unpolarised reflectance (R_s + R_p) / 2.
     pub fn unpolarized(self) -> f32 {
         0.5 * (self.rs + self.rp)
     }
@@ -228,11 +230,14 @@ pub fn conductor_sampled<const N: usize>(
 /// A minimal complex number for the cross-check (f64).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Complex {
+    /// Real part.
     pub re: f64,
+    /// Imaginary part.
     pub im: f64,
 }
 
 impl Complex {
+    /// The number `re + i·im`.
     pub const fn new(re: f64, im: f64) -> Self {
         Complex { re, im }
     }
@@ -260,6 +265,7 @@ impl Complex {
             Complex::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
         }
     }
+    /// |z|² = re² + im².
     pub fn norm_sqr(self) -> f64 {
         self.re * self.re + self.im * self.im
     }
@@ -461,11 +467,13 @@ pub struct ConductorFresnel {
 }
 
 impl ConductorFresnel {
+    /// The Fresnel factor of `ior` (with its per-wavelength n, k table for the f32 path).
     pub fn new(ior: Arc<ComplexIor>) -> Self {
         let table = NkTable::new(&ior);
         ConductorFresnel { ior, table }
     }
 
+    /// The conductor's complex index η(λ) = n + ik.
     pub fn ior(&self) -> &Arc<ComplexIor> {
         &self.ior
     }

@@ -48,6 +48,7 @@ use super::{Brdf, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, 
 use crate::error::InputError;
 use crate::spectrum::{ComplexIor, Spectrum};
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "htsg",
     name: "He-Torrance-Sillion-Greenberg",

@@ -35,7 +35,9 @@ pub use build::Notes;
 /// user expects, e.g. a smooth conductor under a point light).
 #[derive(Debug)]
 pub struct Loaded {
+    /// The scene.
     pub scene: Scene,
+    /// What the reader noted (renders, perhaps not as the user expects).
     pub notes: Notes,
 }
 

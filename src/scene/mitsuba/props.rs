@@ -9,8 +9,11 @@ use crate::error::{InputError, did_you_mean};
 
 /// One object being read.
 pub struct Obj<'a> {
+    /// The document.
     pub doc: &'a Doc,
+    /// The object's element.
     pub node: &'a Node,
+    /// Its index in [`Doc::nodes`].
     pub idx: usize,
     used: Vec<bool>,
     /// Names the plugin understands (for "did you mean").
@@ -18,6 +21,7 @@ pub struct Obj<'a> {
 }
 
 impl<'a> Obj<'a> {
+    /// Start reading node `idx` of `doc` (no property used yet).
     pub fn new(doc: &'a Doc, idx: usize) -> Self {
         let node = &doc.nodes[idx];
         Obj { doc, node, idx, used: vec![false; node.props.len()], known: Vec::new() }
@@ -31,10 +35,12 @@ impl<'a> Obj<'a> {
         }
     }
 
+    /// The element's `type` attribute.
     pub fn plugin(&self) -> &'a str {
         &self.node.plugin
     }
 
+    /// Where the element is.
     pub fn loc(&self) -> &'a Loc {
         &self.node.loc
     }
@@ -59,6 +65,7 @@ impl<'a> Obj<'a> {
         Some(&self.node.props[i])
     }
 
+    /// Is there a property `name`? (Does not mark it used.)
     pub fn has(&self, name: &str) -> bool {
         self.node.props.iter().any(|p| p.name == name)
     }
@@ -67,6 +74,7 @@ impl<'a> Obj<'a> {
         self.err_at(p, format!("`{}` must be {want}, not a <{}>", p.name, p.value.tag()))
     }
 
+    /// The number `name` (float or integer), if given; marks it used.
     pub fn float_opt(&mut self, name: &str) -> Result<Option<f64>, InputError> {
         let Some(p) = self.prop(name) else { return Ok(None) };
         match p.value {
@@ -76,10 +84,12 @@ impl<'a> Obj<'a> {
         }
     }
 
+    /// The number `name`, or `default`.
     pub fn float(&mut self, name: &str, default: f64) -> Result<f64, InputError> {
         Ok(self.float_opt(name)?.unwrap_or(default))
     }
 
+    /// The integer `name`, if given; marks it used.
     pub fn int_opt(&mut self, name: &str) -> Result<Option<i64>, InputError> {
         let Some(p) = self.prop(name) else { return Ok(None) };
         match p.value {
@@ -88,10 +98,12 @@ impl<'a> Obj<'a> {
         }
     }
 
+    /// The integer `name`, or `default`.
     pub fn int(&mut self, name: &str, default: i64) -> Result<i64, InputError> {
         Ok(self.int_opt(name)?.unwrap_or(default))
     }
 
+    /// The boolean `name`, or `default`.
     pub fn bool(&mut self, name: &str, default: bool) -> Result<bool, InputError> {
         let Some(p) = self.prop(name) else { return Ok(default) };
         match p.value {
@@ -100,6 +112,7 @@ impl<'a> Obj<'a> {
         }
     }
 
+    /// The string `name` and where it is, if given; marks it used.
     pub fn string_opt(&mut self, name: &str) -> Result<Option<(&'a str, &'a Loc)>, InputError> {
         let Some(p) = self.prop(name) else { return Ok(None) };
         match &p.value {
@@ -122,6 +135,7 @@ impl<'a> Obj<'a> {
         })
     }
 
+    /// The point or vector `name`, if given; marks it used.
     pub fn vec3_opt(&mut self, name: &str) -> Result<Option<DVec3>, InputError> {
         let Some(p) = self.prop(name) else { return Ok(None) };
         match p.value {
@@ -130,6 +144,7 @@ impl<'a> Obj<'a> {
         }
     }
 
+    /// The transform `name` as a matrix, if given; marks it used.
     pub fn transform_opt(&mut self, name: &str) -> Result<Option<DMat4>, InputError> {
         let Some(p) = self.prop(name) else { return Ok(None) };
         match p.value {

@@ -21,6 +21,7 @@ use crate::scene::{Material, MeshNormals, Object, ShapeDesc};
 /// Materials built so far, one per BSDF element (shared by every `<ref>` to it).
 #[derive(Default)]
 pub struct Materials {
+    /// The materials, in the order their BSDFs were first used.
     pub list: Vec<Material>,
     by_node: HashMap<usize, usize>,
     default_diffuse: Option<usize>,

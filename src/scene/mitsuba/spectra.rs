@@ -40,8 +40,11 @@ use crate::spectrum::{Blackbody, OutOfRange, Spectrum, Tabulated};
 /// `get_unbounded_texture`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
+    /// An emitter's radiance or intensity (unbounded, times D65 for RGB).
     Emission,
+    /// A BSDF reflectance (bounded to [0, 1]).
     Reflectance,
+    /// A BSDF parameter that may exceed 1 (an index of refraction).
     Unbounded,
 }
 
@@ -80,7 +83,9 @@ pub fn mitsuba_d65() -> Spectrum {
 /// A spectrum read from the scene, with a short description for messages and metadata.
 #[derive(Clone, Debug)]
 pub struct Read {
+    /// The spectrum.
     pub spectrum: Spectrum,
+    /// How it was written, for messages and metadata.
     pub name: String,
 }
 

@@ -35,16 +35,21 @@ use crate::error::{Error, InputError, Location};
 /// Where something is in the input.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Loc {
+    /// The file (as named by the user or the `<include>`).
     pub file: Arc<str>,
+    /// 1-based line.
     pub line: usize,
+    /// 1-based column.
     pub col: usize,
 }
 
 impl Loc {
+    /// As an error [`Location`].
     pub fn location(&self) -> Location {
         Location::at(self.file.to_string(), self.line, self.col)
     }
 
+    /// An input error here.
     pub fn err(&self, msg: impl Into<String>) -> InputError {
         InputError::new(self.location(), msg)
     }
@@ -56,20 +61,34 @@ pub enum SpectrumText {
     /// `value="c"`: the same value at every wavelength.
     Uniform(f64),
     /// `value="λ:v, …"` or the pairs of a `filename=` file (zero outside their range).
-    Pairs { pairs: Vec<(f64, f64)>, source: String },
+    Pairs {
+        /// (wavelength nm, value), ascending.
+        pairs: Vec<(f64, f64)>,
+        /// Where they came from (`value` or the file name), for messages.
+        source: String,
+    },
 }
 
 /// A property value.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
+    /// `<float>`.
     Float(f64),
+    /// `<integer>`.
     Int(i64),
+    /// `<boolean>`.
     Bool(bool),
+    /// `<string>`.
     Str(String),
+    /// `<point>`.
     Point(DVec3),
+    /// `<vector>`.
     Vector(DVec3),
+    /// `<rgb>`.
     Rgb(DVec3),
+    /// `<spectrum>` as written.
     Spectrum(SpectrumText),
+    /// `<transform>`, composed.
     Transform(DMat4),
     /// A nested object (index into [`Doc::nodes`]).
     Object(usize),
@@ -98,8 +117,11 @@ impl Value {
 /// A named property of an object.
 #[derive(Clone, Debug)]
 pub struct Prop {
+    /// The `name` attribute.
     pub name: String,
+    /// The value.
     pub value: Value,
+    /// Where it is.
     pub loc: Loc,
 }
 
@@ -110,8 +132,11 @@ pub struct Node {
     pub class: String,
     /// The `type` attribute (`scene` for the root).
     pub plugin: String,
+    /// The `id` attribute, if any.
     pub id: Option<String>,
+    /// The element's properties, in file order.
     pub props: Vec<Prop>,
+    /// Where the element is.
     pub loc: Loc,
     /// Directory of the file the element came from (relative file names start there).
     pub dir: PathBuf,
@@ -122,7 +147,9 @@ pub struct Node {
 /// A parsed scene file: node 0 is the root `<scene>`.
 #[derive(Debug)]
 pub struct Doc {
+    /// All elements; node 0 is the root `<scene>`.
     pub nodes: Vec<Node>,
+    /// `id` attribute → node index.
     pub ids: HashMap<String, usize>,
     /// Extra search directories from `<path value>` elements, in order.
     pub search: Vec<PathBuf>,

@@ -47,6 +47,7 @@ pub fn srgb_table() -> &'static RgbToSpectrumTable {
 /// A sigmoid polynomial `s(c0 u² + c1 u + c2)`, u = (λ − 595)/235.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RgbSigmoidPolynomial {
+    /// The coefficients c0, c1, c2.
     pub c: [f64; 3],
 }
 
@@ -142,11 +143,14 @@ pub fn albedo(rgb: [f64; 3]) -> Result<RgbSigmoidPolynomial, InputError> {
 /// `RGBUnboundedSpectrum`): any non-negative linear sRGB, values up to `2·max(rgb)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RgbUnbounded {
+    /// 2·max(rgb): the factor on the fitted sigmoid.
     pub scale: f64,
+    /// The sigmoid polynomial fitted to rgb / scale.
     pub poly: RgbSigmoidPolynomial,
 }
 
 impl RgbUnbounded {
+    /// The unbounded spectrum of a non-negative linear sRGB colour.
     pub fn new(rgb: [f64; 3]) -> Result<Self, InputError> {
         check_rgb(rgb, false)?;
         let m = rgb[0].max(rgb[1]).max(rgb[2]);
@@ -158,6 +162,7 @@ impl RgbUnbounded {
     }
 
     #[inline]
+    /// The value at `lambda` nm.
     pub fn eval(&self, lambda: f64) -> f64 {
         if self.scale == 0.0 { 0.0 } else { self.scale * self.poly.eval(lambda) }
     }
@@ -171,6 +176,7 @@ impl RgbUnbounded {
 /// D65 times `scale`, i.e. its sRGB round-trips like a reflectance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RgbIlluminant {
+    /// The unbounded reflectance-like factor s(λ) with its scale.
     pub rgb: RgbUnbounded,
     /// The D65 1 nm table.
     pub illuminant: Arc<Tabulated>,
@@ -179,6 +185,7 @@ pub struct RgbIlluminant {
 }
 
 impl RgbIlluminant {
+    /// The emitter of a non-negative linear sRGB colour.
     pub fn new(rgb: [f64; 3]) -> Result<Self, InputError> {
         let rgb = RgbUnbounded::new(rgb)?;
         let illuminant = crate::spectrum::data::illuminant("D65")?;
@@ -191,6 +198,7 @@ impl RgbIlluminant {
     }
 
     #[inline]
+    /// The radiance at `lambda` nm.
     pub fn eval(&self, lambda: f64) -> f64 {
         self.rgb.eval(lambda) * self.illuminant.eval(lambda) * self.inv_norm
     }

@@ -13,6 +13,7 @@ const HEADER_PREFIX: &str = "# prism rgb2spec";
 pub struct RgbToSpectrumTable {
     /// The provenance line (without `\n`).
     pub provenance: String,
+    /// Nodes per RGB axis.
     pub res: usize,
     /// Brightness nodes, increasing from 0 to 1.
     pub z_nodes: Vec<f32>,
@@ -22,6 +23,7 @@ pub struct RgbToSpectrumTable {
 
 impl RgbToSpectrumTable {
     #[inline]
+    /// Offset in `coeffs` of the 3 coefficients of cell (l, k, j, i) (see [`Self::cell`]).
     pub fn index(&self, l: usize, k: usize, j: usize, i: usize) -> usize {
         (((l * self.res + k) * self.res + j) * self.res + i) * 3
     }
