@@ -86,6 +86,21 @@ impl World {
         World { shapes, analytic, bvh, stats }
     }
 
+    /// The shadow-ray origin of [`super::hanika_shadow_origin`] for a hit on a mesh with vertex
+    /// normals (oriented to the side of the hit's shading normal); None for analytic shapes and
+    /// meshes without normals.
+    pub fn terminator_origin(&self, hit: &Hit) -> Option<Vec3> {
+        let Shape::Mesh(m) = self.shapes.get(hit.object as usize)? else { return None };
+        let normals = m.normals.as_ref()?;
+        let idx = m.indices.get(hit.primitive as usize)?;
+        let mut n = idx.map(|i| normals[i as usize]);
+        let interpolated = hit.bary.x * n[0] + hit.bary.y * n[1] + hit.bary.z * n[2];
+        if interpolated.dot(hit.ns) < 0.0 {
+            n = n.map(|v| -v);
+        }
+        Some(super::hanika_shadow_origin(idx.map(|i| m.positions[i as usize]), n, hit.bary))
+    }
+
     /// The shapes, in the order they were given.
     pub fn shapes(&self) -> &[Shape] {
         &self.shapes

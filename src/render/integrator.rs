@@ -132,10 +132,30 @@ impl<'a> Context<'a> {
             return false;
         }
         counters.shadow_rays += 1;
+        let moved;
+        let from = match self.terminator_fix(hit).then(|| self.world.terminator_origin(hit)).flatten() {
+            Some(p) => {
+                // Hanika 2021: only the origin moves, above the facet on the implied smooth
+                // surface; its error bound grows by the f32 rounding of the offset point, and
+                // the epsilon step follows the shading normal (the side the light is on)
+                let p_error = hit.p_error + p.abs() * crate::geometry::gamma(4);
+                moved = Hit { p, p_error, ng: hit.ns, ..*hit };
+                &moved
+            }
+            None => hit,
+        };
         match ls.p_light {
-            Some(p) => self.world.occluded(hit, p.as_vec3()),
-            None => self.world.occluded_dir(hit, ls.wi.as_vec3()),
+            Some(p) => self.world.occluded(from, p.as_vec3()),
+            None => self.world.occluded_dir(from, ls.wi.as_vec3()),
         }
+    }
+
+    /// Whether `hit` takes the shadow terminator fix: the scene asks for it and the object is a
+    /// Phong-shaded mesh with vertex normals. Such a hit is lit wherever its shading normal
+    /// faces the light (not only its facet), and its shadow rays start at Hanika 2021's point.
+    fn terminator_fix(&self, hit: &Hit) -> bool {
+        let phong = self.plan.shading.get(hit.object as usize) == Some(&crate::scene::ShadingMode::Phong);
+        self.scene.settings.terminator_offset && phong && self.world.terminator_origin(hit).is_some()
     }
 
     /// The lights reaching surface point `hit` (normals already on the viewer's side) seen from
@@ -157,7 +177,9 @@ impl<'a> Context<'a> {
         for (li, light) in self.scene.lights.iter().enumerate() {
             let ls = light.sample(hit.p.as_dvec3());
             let wi = ls.wi.as_vec3();
-            if hit.ng.dot(wi) <= 0.0 {
+            // a light below the facet is the facets' self-shadowing; with the terminator fix a
+            // shadow ray from the smooth surface decides instead
+            if hit.ng.dot(wi) <= 0.0 && !self.terminator_fix(hit) {
                 continue;
             }
             let wi_l = frame.to_local(wi);

@@ -160,6 +160,10 @@ pub struct RenderSettings {
     pub shadows: bool,
     pub seed: u64,
     pub observer: Observer,
+    /// Shadow rays of Phong-shaded meshes start from Hanika 2021's offset point
+    /// ([`crate::geometry::hanika_shadow_origin`]): smooth shadow terminators on low-polygon
+    /// meshes (default on for prism scenes, off for Mitsuba scenes, as Mitsuba 3 has no such fix).
+    pub terminator_offset: bool,
 }
 
 impl Default for RenderSettings {
@@ -174,6 +178,7 @@ impl Default for RenderSettings {
             shadows: true,
             seed: 0,
             observer: Observer::Cie1931_2,
+            terminator_offset: true,
         }
     }
 }

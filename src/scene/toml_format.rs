@@ -42,6 +42,7 @@ pub(super) struct RenderToml {
     pub gouraud_shadows: Option<Spanned<String>>,
     pub sphere_segments: Option<Spanned<i64>>,
     pub shadows: Option<bool>,
+    pub terminator_offset: Option<bool>,
     pub seed: Option<Spanned<i64>>,
     pub observer: Option<Spanned<String>>,
 }

@@ -197,6 +197,9 @@ fn settings(at: &At, r: &RenderToml) -> Result<RenderSettings, InputError> {
     if let Some(b) = r.shadows {
         s.shadows = b;
     }
+    if let Some(b) = r.terminator_offset {
+        s.terminator_offset = b;
+    }
     if let Some(seed) = &r.seed {
         let v = *seed.get_ref();
         if v < 0 {

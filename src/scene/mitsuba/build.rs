@@ -120,7 +120,8 @@ fn sensor_settings(doc: &Doc, idx: usize) -> Result<(Camera, RenderSettings), In
         return Err(s.err("needs exactly one <film type=\"hdrfilm\">"));
     };
     let (w, h, filter) = film_settings(doc, *film)?;
-    let mut settings = RenderSettings { filter, ..RenderSettings::default() };
+    // Mitsuba 3 has no shadow-terminator fix for interpolated normals: render as it does
+    let mut settings = RenderSettings { filter, terminator_offset: false, ..RenderSettings::default() };
     let samplers = s.children("sampler");
     match samplers.as_slice() {
         [] => settings.spp = 4,
