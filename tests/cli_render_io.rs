@@ -255,8 +255,10 @@ fn clap_suggestions_stay_in_the_one_line_error() {
         &o,
         "unexpected argument '--thread' found (a similar argument exists: '--threads'; see `prism --help`)",
     );
-    let o = prism().args(["rendr"]).output().unwrap();
-    assert_usage_error(&o, "unrecognized subcommand 'rendr' (a similar subcommand exists: 'render'");
+    let o = prism().args(["fresnell"]).output().unwrap();
+    assert_usage_error(&o, "unrecognized subcommand 'fresnell' (");
+    let e = err(&o);
+    assert!(e.contains("similar subcommand") && e.contains("'fresnel'"), "{e}");
     // missing required arguments are still listed on the one line
     let o = prism().args(["render"]).output().unwrap();
     assert_usage_error(&o, "the following required arguments were not provided: --output <OUTPUT>, <SCENE>");
