@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! prism: a spectral local-illumination renderer.
 //!
 //! Rooms (see `docs/architecture.md`):
@@ -23,3 +24,8 @@ pub mod scene;
 pub mod spectrum;
 
 pub use error::{Error, InputError, Location, Result};
+
+/// The README's Rust examples, run as doc tests so they cannot drift from the API.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

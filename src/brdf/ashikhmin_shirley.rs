@@ -28,7 +28,7 @@
 //! Declared terms:
 //! * Schlick: `specular-rs` = R_s(λ) × K (1 − w) and `specular-grazing` = 1 × K w, with
 //!   K = ρ_s/F and w = (1 − k·ĥ)⁵ λ-independent;
-//! * conductor: `specular` = F(x; n(λ), k(λ)) of x = k·ĥ × K ([`SpectralFactor::OfScalar`]);
+//! * conductor: `specular` = F(x; n(λ), k(λ)) of x = k·ĥ × K ([`SpectralFactor::OfScalar`](super::SpectralFactor::OfScalar));
 //! * `diffuse` = (1 − R_s(λ)) R_d(λ) × 28/(23π) P(μ_i) P(μ_o): a spectrum of λ alone even when
 //!   R_s is a spectrum, omitted when it is identically zero. (1 − R_s) is exact for a constant
 //!   R_s and for a piecewise-linear one held constant outside its table (numbers, `λ:v` lists,

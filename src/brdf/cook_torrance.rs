@@ -28,7 +28,7 @@
 //!
 //! Declared terms: the specular lobe is `factor(λ) × s D G / norm` where factor is a constant
 //! spectrum with geometric weight F (λ-independent η), two spectrum terms for Schlick
-//! (`F0(λ)·(1−w)` and `1·w`, w = (1−cosθ_d)⁵), or an [`SpectralFactor::OfScalar`] of
+//! (`F0(λ)·(1−w)` and `1·w`, w = (1−cosθ_d)⁵), or an [`SpectralFactor::OfScalar`](super::SpectralFactor::OfScalar) of
 //! x = cosθ_d (dispersive dielectric, conductor). The diffuse term is `rd(λ) × d/π`.
 //! Reciprocal (F at θ_d, D and G are symmetric). Claims energy conservation for
 //! walter2007 with `s + d·max(rd) ≤ 1` (single-scattering microfacet albedo ≤ 1).

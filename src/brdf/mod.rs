@@ -208,7 +208,7 @@ impl dyn Brdf + '_ {
 
     /// The one walk over the declared terms at (ω_i, ω_o): `visit(t, term, weight)` for each
     /// term in order, with its geometric weight and scalar argument (λ-inside terms get a zero
-    /// weight). [`eval_from_terms`](Self::eval_from_terms), the exact (`auto`) estimator and the
+    /// weight). `eval_from_terms`, the exact (`auto`) estimator and the
     /// rgb estimator are each this walk with their own per-term data.
     #[inline]
     pub fn walk_terms(&self, wi: Vec3, wo: Vec3, mut visit: impl FnMut(usize, &Term, TermWeight)) {

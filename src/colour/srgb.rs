@@ -37,6 +37,14 @@ pub fn linear_srgb_to_xyz(rgb: LinearRgb) -> Xyz {
 
 /// sRGB encoding (inverse EOTF), unclipped, exactly as colour's `eotf_inverse_sRGB`: the linear
 /// segment 12.92·L applies to every L ≤ 0.0031308, negative values included.
+///
+/// ```
+/// use prism::colour::srgb::{decode, encode};
+///
+/// assert!((encode(0.0031308) - 0.04045).abs() < 1e-6); // the two segments meet
+/// assert!((encode(0.18) - 0.461356).abs() < 1e-6); // middle grey
+/// assert!((decode(encode(0.5)) - 0.5).abs() < 1e-12);
+/// ```
 #[inline]
 pub fn encode(l: f64) -> f64 {
     if l <= 0.0031308 { 12.92 * l } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }

@@ -4,7 +4,9 @@
 //! follow the polygon edges (a staircase). The fix moves only the shadow ray's origin onto an
 //! implied smooth surface:
 //!
-//!     q_k = p − min(0, (p − p_k)·n_k) n_k,     p′ = Σ_k b_k q_k
+//! ```text
+//! q_k = p − min(0, (p − p_k)·n_k) n_k,     p′ = Σ_k b_k q_k
+//! ```
 //!
 //! for the hit p = Σ b_k p_k with vertex positions p_k, unit vertex normals n_k and barycentrics
 //! b_k: p is projected onto each vertex's tangent plane when it lies below it, and the

@@ -89,7 +89,7 @@ pub fn write(img: &LinearImage, path: &Path, opts: &WriteOptions) -> Result<Writ
 }
 
 /// Read back the R, G, B (and A, XYZ) channels and the text attributes of an EXR written by
-/// [`write`] (used by tests and `prism diff`).
+/// [`write()`] (used by tests and `prism diff`).
 pub fn read(path: &Path) -> Result<LinearImage, Error> {
     let img = read_all_flat_layers_from_file(path).map_err(|e| {
         Error::Input(crate::error::InputError::msg(format!("{}: cannot read EXR: {e}", path.display())))

@@ -18,7 +18,9 @@ use crate::error::{Error, InputError};
 /// A finished picture: linear sRGB (render convention), optional coverage and XYZ.
 #[derive(Clone, Debug, Default)]
 pub struct LinearImage {
+    /// Width in pixels.
     pub width: usize,
+    /// Height in pixels.
     pub height: usize,
     /// Row-major, top row first.
     pub rgb: Vec<[f32; 3]>,
@@ -33,7 +35,9 @@ pub struct LinearImage {
 /// Which file format an output path asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// OpenEXR (linear values).
     Exr,
+    /// PNG (sRGB-encoded).
     Png,
 }
 

@@ -35,8 +35,11 @@ use crate::spectrum::sampling::stratified_u;
 /// in the shading frame) and ω_o in the same frame.
 #[derive(Clone, Copy, Debug)]
 pub struct LightQuery<'a> {
+    /// Index of the material at the shading point.
     pub material: usize,
+    /// The light, with ω_i in the shading frame.
     pub light: &'a LitLight,
+    /// ω_o in the shading frame.
     pub wo: Vec3,
 }
 
@@ -74,8 +77,11 @@ pub struct PerWavelength {
 /// One value per spectral mode (see the module doc).
 #[derive(Debug)]
 pub enum Estimator {
+    /// `auto`: the plan's precomputed data.
     Exact(Exact),
+    /// The grid, quadrature and Monte Carlo modes: every lane per wavelength.
     PerWavelength(PerWavelength),
+    /// The `rgb` comparison modes.
     Rgb(RgbData),
 }
 

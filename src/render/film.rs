@@ -16,28 +16,40 @@ use crate::scene::Filter;
 /// A finished image in XYZ (Y = 1 for a unit constant radiance).
 #[derive(Clone, Debug)]
 pub struct Film {
+    /// Width in pixels.
     pub width: usize,
+    /// Height in pixels.
     pub height: usize,
+    /// Row-major XYZ per pixel, top row first.
     pub xyz: Vec<DVec3>,
+    /// Row-major coverage per pixel (the fraction of samples that hit geometry).
     pub alpha: Vec<f64>,
 }
 
 /// One tile's pixels.
 #[derive(Clone, Debug)]
 pub struct TileResult {
+    /// Left column of the tile.
     pub x0: u32,
+    /// Top row of the tile.
     pub y0: u32,
+    /// Width in pixels.
     pub w: u32,
+    /// Height in pixels.
     pub h: u32,
+    /// Row-major XYZ of the tile's pixels.
     pub xyz: Vec<DVec3>,
+    /// Row-major coverage of the tile's pixels.
     pub alpha: Vec<f64>,
 }
 
 impl Film {
+    /// A black film, no coverage.
     pub fn new(width: usize, height: usize) -> Film {
         Film { width, height, xyz: vec![DVec3::ZERO; width * height], alpha: vec![0.0; width * height] }
     }
 
+    /// Copy a finished tile into place.
     pub fn put_tile(&mut self, t: &TileResult) {
         for y in 0..t.h as usize {
             for x in 0..t.w as usize {
@@ -48,6 +60,7 @@ impl Film {
         }
     }
 
+    /// The XYZ of pixel (x, y).
     pub fn at(&self, x: usize, y: usize) -> DVec3 {
         self.xyz[y * self.width + x]
     }

@@ -35,6 +35,7 @@ use crate::scene::{Filter, LightSample, Scene};
 pub struct SampleValue {
     /// Film position (pixels).
     pub film: (f64, f64),
+    /// The sample's XYZ.
     pub xyz: DVec3,
     /// 1 when the camera ray hit geometry.
     pub coverage: f64,
@@ -43,6 +44,7 @@ pub struct SampleValue {
 /// A light that reaches a shading point.
 #[derive(Clone, Copy, Debug)]
 pub struct LitLight {
+    /// Index of the light in the scene.
     pub light: usize,
     /// ω_i in the shading frame.
     pub wi_l: Vec3,
@@ -54,8 +56,11 @@ pub struct LitLight {
 
 /// Everything a worker needs, shared read-only.
 pub struct Context<'a> {
+    /// The scene being rendered.
     pub scene: &'a Scene,
+    /// Its geometry (shapes and BVH).
     pub world: &'a World,
+    /// Its render plan.
     pub plan: &'a Plan,
     /// The spectral estimator of the scene's mode.
     estimator: Estimator,
@@ -67,6 +72,7 @@ pub struct Context<'a> {
 }
 
 impl<'a> Context<'a> {
+    /// Everything the pixel loop needs: the estimator of the scene's mode built from the plan, and each object's shading surface (an error if the plan was built for another mode).
     pub fn new(scene: &'a Scene, world: &'a World, plan: &'a Plan) -> Result<Context<'a>, Error> {
         if plan.mode != scene.settings.spectral {
             return Err(Error::Internal(format!(
@@ -82,6 +88,7 @@ impl<'a> Context<'a> {
         Ok(Context { scene, world, plan, estimator, vertex_estimator, surfaces })
     }
 
+    /// Write the precomputation counters into `stats`.
     pub fn fill_precompute_stats(&self, stats: &mut Stats) {
         self.estimator.add_precompute_stats(stats);
         if let Some(v) = &self.vertex_estimator {
@@ -99,26 +106,32 @@ impl<'a> Context<'a> {
         self.vertex_estimator.as_ref().unwrap_or(&self.estimator)
     }
 
+    /// Empty scratch buffers for one worker.
     pub fn scratch(&self) -> Scratch {
         Scratch::default()
     }
 
+    /// Samples per pixel (at least 1).
     pub fn spp(&self) -> u32 {
         self.scene.settings.spp.max(1)
     }
 
+    /// The pixel filter.
     pub fn filter(&self) -> Filter {
         self.scene.settings.filter
     }
 
+    /// Image width in pixels.
     pub fn width(&self) -> u32 {
         self.scene.camera.width
     }
 
+    /// Image height in pixels.
     pub fn height(&self) -> u32 {
         self.scene.camera.height
     }
 
+    /// How object `object` is shaded, with its caches.
     pub fn surface(&self, object: usize) -> &Surface {
         &self.surfaces[object]
     }

@@ -48,7 +48,9 @@ impl Default for RenderOptions<'_> {
 /// A finished render.
 #[derive(Debug)]
 pub struct RenderOutput {
+    /// The image (XYZ and coverage).
     pub film: Film,
+    /// Counters and timings (`--stats`).
     pub stats: Stats,
 }
 
@@ -89,7 +91,37 @@ fn gib(b: u64) -> f64 {
     b as f64 / (1u64 << 30) as f64
 }
 
-/// Render `scene`.
+/// Render `scene` to an XYZ film in memory (with `--stats`'s counters and timings).
+///
+/// A scene lit only by ambient light renders k_a·L_a exactly: a sphere of albedo 0.4 (k_a
+/// defaults to it) under `luminous_scale = 0.5` of D65 has Y = 0.2, the black background 0.
+///
+/// ```
+/// use prism::render::{render, RenderOptions};
+///
+/// let text = r#"
+/// [camera]
+/// position = [0, 0, 5]
+/// look_at = [0, 0, 0]
+/// resolution = [9, 9]
+///
+/// [ambient]
+/// luminous_scale = 0.5
+///
+/// [materials.grey]
+/// model = "lambert"
+/// albedo = 0.4
+///
+/// [[objects]]
+/// shape = "sphere"
+/// radius = 1
+/// material = "grey"
+/// "#;
+/// let scene = prism::scene::toml_format::parse("doc.toml", text, std::path::Path::new(".")).unwrap();
+/// let out = render(&scene, &RenderOptions::default()).unwrap();
+/// assert!((out.film.at(4, 4).y - 0.2).abs() < 1e-9);
+/// assert_eq!(out.film.at(0, 0).y, 0.0);
+/// ```
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderOutput, Error> {
     let (w, h) = (scene.camera.width, scene.camera.height);
     let need = memory_estimate(w, h);

@@ -117,6 +117,7 @@ impl RgbMaterial {
 /// per light its colour per unit `scale` (from the plan's [`RgbPlan`]).
 #[derive(Debug)]
 pub struct RgbData {
+    /// `rgb:point`: every spectrum sampled at 650/550/450 nm instead of reduced.
     pub point: bool,
     materials: Vec<RgbMaterial>,
     /// k_a ⊙ L_a per material (`None`: no ambient contribution).
@@ -127,6 +128,7 @@ pub struct RgbData {
     to_xyz: DMat3,
     /// Spectra reduced and the spectral evaluations that cost.
     pub reductions: u64,
+    /// Spectral evaluations those reductions cost.
     pub reduction_evaluations: u64,
 }
 

@@ -11,8 +11,11 @@
 
 /// Dimensions of the per-sample random stream.
 pub mod dim {
+    /// The pixel position (2D).
     pub const PIXEL: u32 = 0;
+    /// The key of the permutation that stratifies the wavelengths across a pixel's samples.
     pub const WAVELENGTH: u32 = 1;
+    /// The jitter inside a wavelength stratum.
     pub const WAVELENGTH_JITTER: u32 = 2;
 }
 

@@ -30,14 +30,20 @@ use crate::scene::{GouraudShadows, Scene, ShadingMode};
 /// How one object's surface is shaded, with its caches.
 #[derive(Debug)]
 pub enum Surface {
+    /// Per-pixel evaluation with the interpolated (or analytic) normal.
     Phong,
+    /// One evaluation per triangle, at its centroid with the face normal.
     Flat {
+        /// Per triangle: its XYZ, computed on first use.
         faces: Vec<OnceLock<DVec3>>,
     },
+    /// Evaluations at the vertices, interpolated with the hit's barycentrics.
     Gouraud {
         /// Per vertex: XYZ per light, then the ambient XYZ.
         vertices: Vec<OnceLock<Box<[DVec3]>>>,
+        /// Per vertex: the normal the vertex is evaluated with.
         normals: Vec<Vec3>,
+        /// Shadows at the vertices or per pixel.
         shadows: GouraudShadows,
     },
 }

@@ -33,7 +33,9 @@ pub enum McStrategy {
 /// The wavelengths of one Monte Carlo pixel sample.
 #[derive(Clone, Debug)]
 pub struct McLambdas {
+    /// Number of lanes in use.
     pub n: usize,
+    /// The wavelengths (nm).
     pub lambda: [f32; MAX_MC_LANES],
     /// `cmf(λ_j) / (Σȳ · N · pdf_j)`.
     pub w: [DVec3; MAX_MC_LANES],
@@ -70,9 +72,17 @@ impl McLambdas {
 #[derive(Debug)]
 pub enum LambdaRules {
     /// One rule per light (`rules[light]`; lights of equal shape share one rule's contents).
-    Deterministic { rules: Vec<std::sync::Arc<QuadratureRule>>, lanes: Vec<Vec<f32>> },
+    Deterministic {
+        /// Per light: its rule (nodes and weights).
+        rules: Vec<std::sync::Arc<QuadratureRule>>,
+        /// Per light: the rule's wavelengths as f32 lanes.
+        lanes: Vec<Vec<f32>>,
+    },
+    /// Monte Carlo wavelengths per pixel sample.
     MonteCarlo {
+        /// Hero or visible-pdf sampling.
         strategy: McStrategy,
+        /// Wavelengths per sample.
         n: usize,
         /// Each light's spectrum shape (the Monte Carlo weights carry no light).
         shapes: Vec<std::sync::Arc<crate::scene::LightShape>>,
@@ -153,7 +163,9 @@ impl LambdaRules {
 /// Scratch buffers one worker reuses (no allocation per sample).
 #[derive(Debug, Default)]
 pub struct Scratch {
+    /// BRDF values per lane.
     pub f: Vec<f32>,
+    /// The lights reaching the current shading point.
     pub lit: Vec<super::integrator::LitLight>,
 }
 

@@ -38,33 +38,53 @@ pub struct Skipped {
 /// Wall-clock seconds per phase.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Seconds {
+    /// Reading the scene.
     pub load: f64,
+    /// Building the plan.
     pub plan: f64,
+    /// Precomputing tables and nodes.
     pub precompute: f64,
+    /// Building the BVH.
     pub bvh: f64,
+    /// The pixel loop.
     pub render: f64,
+    /// Writing the image.
     pub write: f64,
 }
 
 /// Everything `--stats` writes.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Stats {
+    /// Camera rays traced.
     pub camera_rays: u64,
+    /// Shadow rays traced.
     pub shadow_rays: u64,
+    /// Shading work (BRDF, per-λ and vertex evaluations).
     pub shading: Shading,
+    /// Precomputation (tables, nodes, bytes).
     pub precompute: Precompute,
+    /// Work the plan skipped.
     pub skipped: Skipped,
+    /// Mesh triangles dropped as degenerate.
     pub degenerate_primitives_skipped: u64,
+    /// Whether a BVH was built (the scene has meshes).
     pub bvh_built: bool,
     /// Spectral tables parsed on first use, by id.
     pub tables_loaded: Vec<String>,
+    /// The plan's hash (also in the image metadata).
     pub plan_hash: String,
+    /// Wall-clock seconds per phase.
     pub seconds: Seconds,
     // ---- extensions ----
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
+    /// Samples per pixel.
     pub spp: u32,
+    /// The spectral mode, as `--spectral` writes it.
     pub spectral_mode: String,
+    /// Worker threads used.
     pub threads: usize,
     /// Segments used to tessellate analytic spheres for flat/Gouraud shading (0 if none).
     pub sphere_tessellation_segments: u32,
@@ -79,15 +99,21 @@ pub struct Stats {
 /// Counters one worker accumulates (merged with `+=`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Counters {
+    /// Camera rays traced.
     pub camera_rays: u64,
+    /// Shadow rays traced.
     pub shadow_rays: u64,
+    /// Shadow rays the plan skipped.
     pub skipped_shadow_rays: u64,
+    /// Ambient terms skipped (no ambient light or k_a = 0).
     pub skipped_ambient: u64,
+    /// Specular spikes not rendered (lights without a radius).
     pub skipped_spikes: u64,
     /// Camera samples that hit a surface.
     pub camera_hits: u64,
     /// Camera samples that hit the back of a one-sided surface.
     pub back_facing_hits: u64,
+    /// Shading work.
     pub shading: Shading,
 }
 
@@ -108,6 +134,7 @@ impl std::ops::AddAssign for Counters {
 }
 
 impl Stats {
+    /// The `--stats` JSON (docs/conventions.md, the schema).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("stats serialise")
     }

@@ -38,7 +38,16 @@ pub enum Attenuation {
     /// 1/d² (physical; the default).
     InverseSquare,
     /// 1/(a + b·d + c·d²), optionally clamped to ≤ 1.
-    Quadratic { a: f64, b: f64, c: f64, clamp: bool },
+    Quadratic {
+        /// Constant term.
+        a: f64,
+        /// Linear term (per metre).
+        b: f64,
+        /// Quadratic term (per square metre).
+        c: f64,
+        /// Clamp the factor to ≤ 1.
+        clamp: bool,
+    },
     /// 1 (no fall-off).
     None,
 }
@@ -71,6 +80,7 @@ impl Attenuation {
         Ok(Attenuation::Quadratic { a, b, c, clamp })
     }
 
+    /// The fall-off as scenes write it (`inverse-square`, `quadratic [a, b, c]`, `none`).
     pub fn describe(&self) -> String {
         match self {
             Attenuation::InverseSquare => "inverse-square".into(),
@@ -141,28 +151,42 @@ impl LightShape {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightKind {
     /// Isotropic point light (invisible to the camera).
-    Point { position: DVec3 },
+    Point {
+        /// World-space position.
+        position: DVec3,
+    },
     /// Parallel light travelling along unit `direction` (Mitsuba's convention).
-    Directional { direction: DVec3 },
+    Directional {
+        /// Unit direction of travel.
+        direction: DVec3,
+    },
 }
 
 /// How the user gave a light's strength.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightUnit {
+    /// `intensity_scale = s`: I(λ) = s·S(λ), taken as given.
     IntensityScale(f64),
+    /// `power_w = Φ`: I(λ) = Φ·S(λ) / (4π ∫S dλ).
     PowerW(f64),
+    /// `luminous_scale = s`: S normalised to unit luminance, times s.
     LuminousScale(f64),
+    /// `irradiance_scale = s` (directional): E⊥(λ) = s·S(λ).
     IrradianceScale(f64),
 }
 
 /// A light: `scale × shape.spectrum(λ)` is I(λ) (point) or E⊥(λ) (directional).
 #[derive(Clone, Debug)]
 pub struct Light {
+    /// Where the light is.
     pub kind: LightKind,
+    /// The normalised spectrum shape S(λ) (shared between lights of equal shape).
     pub shape: Arc<LightShape>,
+    /// The factor on the shape: I(λ) = scale·S(λ) or E⊥(λ) = scale·S(λ).
     pub scale: f64,
+    /// The fall-off with distance (point lights).
     pub attenuation: Attenuation,
-    /// Radius [m] of the sphere the mirror delta lobe sees (point lights; 0: a point).
+    /// Radius \[m\] of the sphere the mirror delta lobe sees (point lights; 0: a point).
     pub radius_m: f64,
 }
 
@@ -220,7 +244,7 @@ impl Light {
         Ok(Light { kind, shape, scale, attenuation, radius_m: 0.0 })
     }
 
-    /// The light with radius `r` [m] for the mirror delta lobe: finite and ≥ 0, point lights
+    /// The light with radius `r` \[m\] for the mirror delta lobe: finite and ≥ 0, point lights
     /// only.
     pub fn with_radius(self, r: f64) -> Result<Light, InputError> {
         if !(r >= 0.0 && r.is_finite()) {

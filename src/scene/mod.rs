@@ -40,16 +40,31 @@ pub enum SpectralMode {
     /// The render plan decides per term (docs/architecture.md, "The plan"); the default.
     Auto,
     /// Deterministic grid every `step` nm (1, 2, 5, 10, 20); `grid:1` is the exact target.
-    Grid { step: u32 },
+    Grid {
+        /// Grid spacing in nm.
+        step: u32,
+    },
     /// Monte Carlo: a uniform hero wavelength and N−1 equally spaced rotations, the hero
     /// stratified across the pixel's samples (Wilkie et al. 2014).
-    Hero { n: u32 },
+    Hero {
+        /// Wavelengths per sample.
+        n: u32,
+    },
     /// Monte Carlo with pbrt-v4 / Mitsuba 3's visible-wavelength pdf (Radziszewski et al. 2009).
-    Visible { n: u32 },
+    Visible {
+        /// Wavelengths per sample.
+        n: u32,
+    },
     /// K-node quadrature against CMF × light SPD for every term.
-    Quadrature { k: u32 },
+    Quadrature {
+        /// Nodes per light shape.
+        k: u32,
+    },
     /// Three-lane RGB rendering in Mitsuba 3 `scalar_rgb` conventions (for comparison only).
-    Rgb { point_samples: bool },
+    Rgb {
+        /// `rgb:point`: every spectrum sampled at 650/550/450 nm instead of reduced.
+        point_samples: bool,
+    },
 }
 
 impl SpectralMode {
@@ -94,6 +109,7 @@ impl SpectralMode {
         }
     }
 
+    /// Do the wavelengths vary per sample (hero, visible)?
     pub fn is_monte_carlo(&self) -> bool {
         matches!(self, SpectralMode::Hero { .. } | SpectralMode::Visible { .. })
     }
@@ -125,6 +141,7 @@ pub enum ShadingMode {
 }
 
 impl ShadingMode {
+    /// Parse `flat`, `gouraud` or `phong`.
     pub fn parse(s: &str) -> Result<Self, InputError> {
         match s {
             "flat" => Ok(ShadingMode::Flat),
@@ -148,17 +165,24 @@ pub enum GouraudShadows {
 /// Render settings a scene carries; the CLI may override them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
+    /// Samples per pixel.
     pub spp: u32,
+    /// The pixel filter (box or gaussian).
     pub filter: Filter,
+    /// How wavelength is integrated.
     pub spectral: SpectralMode,
+    /// The shading mode of objects that do not set their own.
     pub shading: ShadingMode,
     /// Gouraud: shadows per vertex (default) or per pixel.
     pub gouraud_shadows: GouraudShadows,
     /// Segments in φ of the UV sphere that stands in for an analytic sphere under flat or
     /// Gouraud shading (default 32: 32 × 16 quads, 960 triangles).
     pub sphere_segments: u32,
+    /// Trace shadow rays.
     pub shadows: bool,
+    /// Random seed.
     pub seed: u64,
+    /// The colour-matching functions.
     pub observer: Observer,
     /// Shadow rays of Phong-shaded meshes start from Hanika 2021's offset point
     /// ([`crate::geometry::hanika_shadow_origin`]): smooth shadow terminators on low-polygon
@@ -193,7 +217,9 @@ pub struct Ambient {
 /// A material: a BRDF instance plus what the lighting model needs around it.
 #[derive(Clone, Debug)]
 pub struct Material {
+    /// The material's name in the scene.
     pub name: String,
+    /// The BRDF instance.
     pub brdf: Arc<dyn Brdf>,
     /// The registry row the BRDF was built from.
     pub model: &'static crate::brdf::ModelInfo,
@@ -216,13 +242,18 @@ impl Material {
 /// Geometry of one object, in its own space, placed by the object's transform.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ShapeDesc {
+    /// A sphere.
     Sphere {
+        /// Centre (object space).
         center: DVec3,
+        /// Radius (> 0).
         radius: f64,
     },
     /// Infinite plane through `point` with unit `normal`.
     Plane {
+        /// A point on the plane.
         point: DVec3,
+        /// Unit normal (the lit side).
         normal: DVec3,
     },
     /// Mitsuba's rectangle: [−1, 1]² in z = 0, normal +z.
@@ -233,7 +264,9 @@ pub enum ShapeDesc {
     Cube,
     /// A triangle mesh file (OBJ or PLY).
     MeshFile {
+        /// The file, resolved against the scene's folder.
         path: std::path::PathBuf,
+        /// Which normals it is shaded with.
         normals: MeshNormals,
     },
 }
@@ -251,6 +284,7 @@ pub enum MeshNormals {
 }
 
 impl MeshNormals {
+    /// Parse `file`, `smooth` or `face`.
     pub fn parse(s: &str) -> Result<Self, InputError> {
         match s {
             "file" => Ok(MeshNormals::File),
@@ -267,6 +301,7 @@ impl MeshNormals {
 /// One object of the scene.
 #[derive(Clone, Debug)]
 pub struct Object {
+    /// The geometry, in object space.
     pub shape: ShapeDesc,
     /// Object-to-world transform (column-vector convention: p_world = M · p_object).
     pub transform: glam::DMat4,
@@ -301,11 +336,17 @@ impl Object {
 pub struct Scene {
     /// Where the scene came from (for messages and metadata).
     pub source: String,
+    /// The camera.
     pub camera: Camera,
+    /// Render settings (the CLI may override them).
     pub settings: RenderSettings,
+    /// The lights.
     pub lights: Vec<Light>,
+    /// Ambient light, if any.
     pub ambient: Option<Ambient>,
+    /// The materials (objects refer to them by index).
     pub materials: Vec<Material>,
+    /// The objects.
     pub objects: Vec<Object>,
     /// Spectral tables parsed while loading, by id (conventions §6 `tables_loaded`).
     pub tables_loaded: Vec<String>,

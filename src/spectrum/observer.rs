@@ -106,7 +106,18 @@ pub fn cmf_sum(observer: Observer, mut f: impl FnMut(f64) -> f64) -> Xyz {
     acc
 }
 
-/// Radiance → XYZ with Y(constant 1) = 1: the render convention.
+/// Radiance → XYZ with Y(constant 1) = 1: the render convention
+/// (X = Σ L(λ) x̄(λ) / Σ ȳ(λ) over the 1 nm table, 360–830 nm).
+///
+/// ```
+/// use prism::spectrum::observer::{Observer, radiance_to_xyz};
+///
+/// let flat = radiance_to_xyz(Observer::Cie1931_2, |_| 1.0);
+/// assert!((flat.y - 1.0).abs() < 1e-12);
+/// // equal energy is near the E white point: x = y = 1/3 to three decimals
+/// let s = flat.x + flat.y + flat.z;
+/// assert!((flat.x / s - 1.0 / 3.0).abs() < 1e-3 && (flat.y / s - 1.0 / 3.0).abs() < 1e-3);
+/// ```
 pub fn radiance_to_xyz(observer: Observer, f: impl FnMut(f64) -> f64) -> Xyz {
     cmf_sum(observer, f) / observer.cmf().y_sum
 }

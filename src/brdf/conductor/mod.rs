@@ -160,7 +160,24 @@ fn reflectances<T: Real>(c: T, cs: T, inv_s: T, t1: T, h: T, p: T) -> (T, T) {
     (rs.min(T::ONE), (rs * ratio).min(T::ONE))
 }
 
-/// R_s and R_p, f64 reference (real form, `hypot`).
+/// R_s and R_p, f64 reference (real form, `hypot`), for light from vacuum at cosθ onto
+/// η = n + ik.
+///
+/// At normal incidence both are ((n − 1)² + k²) / ((n + 1)² + k²); at grazing incidence both
+/// reach 1:
+///
+/// ```
+/// use prism::brdf::conductor::conductor_polarized_f64;
+///
+/// let (n, k) = (0.27, 2.78); // gold near 600 nm
+/// let f0 = ((n - 1.0f64).powi(2) + k * k) / ((n + 1.0f64).powi(2) + k * k);
+/// let p = conductor_polarized_f64(1.0, n, k);
+/// assert!((p.rs - f0).abs() < 1e-14 && (p.rp - f0).abs() < 1e-14);
+/// assert!((conductor_polarized_f64(0.0, n, k).unpolarized() - 1.0).abs() < 1e-12);
+/// // R_p dips below R_s in between (the principal angle)
+/// let p = conductor_polarized_f64(0.3, n, k);
+/// assert!(p.rp < p.rs);
+/// ```
 pub fn conductor_polarized_f64(cos_theta: f64, n: f64, k: f64) -> Polarized<f64> {
     let c = clamp_cos(cos_theta);
     if k == 0.0 && n.abs() == 1.0 {

@@ -151,7 +151,7 @@ pub struct PairGeometry {
     pub cos_half: f64,
     /// G S / (π cosθ_i cosθ_r).
     pub weight: f64,
-    /// Effective roughness σ [µm].
+    /// Effective roughness σ \[µm\].
     pub sigma: f64,
 }
 

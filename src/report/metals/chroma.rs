@@ -19,7 +19,7 @@ use crate::report::svg::{esc, fmt_num, nice_ticks};
 use crate::scene::Scene;
 use crate::spectrum::{LAMBDA_MIN, N_1NM};
 
-/// Angles of a track [deg].
+/// Angles of a track \[deg\].
 pub fn angles() -> Vec<f64> {
     (0..90).map(|t| t as f64).collect()
 }

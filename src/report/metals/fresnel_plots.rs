@@ -8,9 +8,9 @@ use crate::report::svg::{LinePlot, Series};
 use crate::report::wavelength_colour;
 use crate::spectrum::ComplexIor;
 
-/// Wavelengths of the F(θ) curves [nm].
+/// Wavelengths of the F(θ) curves \[nm\].
 pub const WAVELENGTHS: [f64; 3] = [450.0, 550.0, 650.0];
-/// Angles of the F(λ) curves [deg].
+/// Angles of the F(λ) curves \[deg\].
 pub const ANGLES: [f64; 4] = [0.0, 60.0, 80.0, 85.0];
 const ANGLE_COLOURS: [&str; 4] = ["#1f77b4", "#2ca02c", "#ff7f0e", "#d62728"];
 

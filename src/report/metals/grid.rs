@@ -110,13 +110,13 @@ pub struct Row {
 pub struct Setup {
     /// Beckmann roughness α of the microfacet models (the others are mapped from it).
     pub alpha: f64,
-    /// HTSG rms height σ0 [µm]; τ follows from α.
+    /// HTSG rms height σ0 \[µm\]; τ follows from α.
     pub sigma0_um: f64,
     /// The light's spectrum and its name.
     pub light: Spectrum,
     /// How the light was named (`D65`, `A`, a file).
     pub light_name: String,
-    /// Image side [px].
+    /// Image side \[px\].
     pub size: u32,
     /// Samples per pixel.
     pub spp: u32,
@@ -124,7 +124,7 @@ pub struct Setup {
     pub threads: Option<usize>,
 }
 
-/// Wavelength step [nm] of the HTSG cells (`grid:10`).
+/// Wavelength step \[nm\] of the HTSG cells (`grid:10`).
 pub const HTSG_GRID_NM: u32 = 10;
 
 /// Index of refraction of the plastic's coating (polypropylene, Mitsuba's default).
@@ -316,7 +316,7 @@ pub struct Cell {
     pub col: Column,
     /// Pixels, row-major, linear sRGB.
     pub rgb: Vec<[f32; 3]>,
-    /// Wall time of `render::render` [s].
+    /// Wall time of `render::render` \[s\].
     pub seconds: f64,
     /// The cell's scene (for the convergence curve).
     pub scene: Scene,

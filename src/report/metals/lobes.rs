@@ -13,7 +13,7 @@ use super::fresnel_plots::WAVELENGTHS;
 use super::mapping::htsg_tau_um;
 use crate::spectrum::ComplexIor;
 
-/// Incidence angle of the lobe plots [deg].
+/// Incidence angle of the lobe plots \[deg\].
 pub const THETA_I: f64 = 30.0;
 
 /// The polar plot of HTSG for `ior` with rms height `sigma0_um` and slope `alpha`.

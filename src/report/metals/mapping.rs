@@ -34,7 +34,7 @@ pub fn phong_exponent(alpha: f64) -> f64 {
     0.25 * blinn_phong_exponent(alpha)
 }
 
-/// HTSG autocorrelation length τ [µm] that gives rms slope α with rms height σ0 [µm]:
+/// HTSG autocorrelation length τ \[µm\] that gives rms slope α with rms height σ0 \[µm\]:
 /// `√2·σ0/τ = α`.
 pub fn htsg_tau_um(sigma0_um: f64, alpha: f64) -> f64 {
     std::f64::consts::SQRT_2 * sigma0_um / alpha

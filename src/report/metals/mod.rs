@@ -31,7 +31,7 @@ pub struct Options {
     pub columns: Vec<Column>,
     /// The cells' shared settings.
     pub setup: Setup,
-    /// rms heights σ0 [µm] of the two HTSG lobe plots.
+    /// rms heights σ0 \[µm\] of the two HTSG lobe plots.
     pub lobe_sigmas_um: [f64; 2],
     /// Measure the reference cell's error against run time (`prism convergence`'s code).
     pub convergence: bool,
@@ -40,7 +40,7 @@ pub struct Options {
 /// Luminance the reference cell's brightest pixel is exposed to.
 pub const PEAK_Y: f64 = 0.9;
 
-/// Angles [deg] of the chromaticity-track ΔE00 table.
+/// Angles \[deg\] of the chromaticity-track ΔE00 table.
 pub const TRACK_ANGLES: [usize; 2] = [0, 80];
 
 /// One row of the ΔE00 table: a cell against its row's reference.
@@ -86,7 +86,7 @@ pub struct Summary {
     pub error_top: f64,
     /// Track errors per metal and RGB-or-HTSG model.
     pub track_errors: Vec<TrackError>,
-    /// HTSG lobe plots: (σ0 [µm], file).
+    /// HTSG lobe plots: (σ0 \[µm\], file).
     pub lobes: Vec<(f64, String)>,
     /// The reference cell's error against run time, if measured.
     pub convergence: Option<convergence::Report>,
