@@ -272,14 +272,13 @@ fn dropped_triangles_are_counted_by_cause() {
 }
 
 #[test]
-fn exposure_on_an_exr_is_a_warning() {
+fn exposure_on_an_exr_is_refused() {
+    // an EXR keeps the rendered values: --exposure is a usage error there (tests/cli_outputs.rs)
     let d = tmpdir("exposure");
     let o = render(&d, &good(), &["-o", "x.exr", "--exposure", "2", "--quiet"]);
-    assert_eq!(code(&o), 0);
-    assert_eq!(
-        warnings(&o),
-        ["warning: --exposure applies to PNG output only: the EXR is written linear, unscaled"]
-    );
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--exposure and --auto-exposure apply to .png outputs"), "{}", stderr(&o));
+    assert!(!d.join("x.exr").exists());
 }
 
 #[test]

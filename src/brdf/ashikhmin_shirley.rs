@@ -28,7 +28,7 @@
 //! Declared terms:
 //! * Schlick: `specular-rs` = R_s(λ) × K (1 − w) and `specular-grazing` = 1 × K w, with
 //!   K = ρ_s/F and w = (1 − k·ĥ)⁵ λ-independent;
-//! * conductor: `specular` = F(x; n(λ), k(λ)) of x = k·ĥ × K ([`SpectralFactor::OfScalar`]);
+//! * conductor: `specular` = F(x; n(λ), k(λ)) of x = k·ĥ × K ([`SpectralFactor::OfScalar`](super::SpectralFactor::OfScalar));
 //! * `diffuse` = (1 − R_s(λ)) R_d(λ) × 28/(23π) P(μ_i) P(μ_o): a spectrum of λ alone even when
 //!   R_s is a spectrum, omitted when it is identically zero. (1 − R_s) is exact for a constant
 //!   R_s and for a piecewise-linear one held constant outside its table (numbers, `λ:v` lists,
@@ -71,6 +71,7 @@ pub const MIN_DENOMINATOR: f64 = 1e-30;
 /// The diffuse constant 28/(23π).
 pub const DIFFUSE_CONSTANT: f64 = 28.0 / (23.0 * PI);
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "ashikhmin-shirley",
     name: "Ashikhmin-Shirley 2000",
@@ -204,6 +205,7 @@ pub struct AshikhminShirley {
 }
 
 impl AshikhminShirley {
+    /// The model with Fresnel term `fresnel`, diffuse reflectance `rd` and the exponents `nu`, `nv` along the tangent and bitangent.
     pub fn new(fresnel: AsFresnel, rd: Spectrum, nu: f64, nv: f64) -> Self {
         let one_minus_rs = match &fresnel {
             AsFresnel::Schlick(rs) => complement(rs),

@@ -1,12 +1,21 @@
 //! Subcommands, one file each, and the mapping of errors to exit codes.
 
 mod brdf;
+mod completions;
 mod convergence;
+mod convert;
 mod diff;
+mod error_image;
 mod fresnel;
+mod image_out;
+mod info;
+mod metals;
 mod plan;
+mod progress;
 mod render;
 mod report;
+mod scene_input;
+mod wavelengths;
 mod xyz;
 
 use clap::{Parser, Subcommand};
@@ -16,7 +25,7 @@ use prism::Error;
 /// prism: a spectral local-illumination renderer.
 #[derive(Parser, Debug)]
 #[command(name = "prism", version, about, long_about = None)]
-struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
     command: Command,
 }
@@ -25,8 +34,13 @@ struct Cli {
 enum Command {
     /// Error against render time per spectral mode (CSV, SVG plot, HTML report).
     Convergence(convergence::ConvergenceArgs),
-    /// Compare two images by conventions §5 (ΔE00 over lit pixels, RMSE).
+    /// Compare two images: CIEDE2000 over the lit pixels, RMSE and relative RMSE; exit 1 past
+    /// --threshold; a false-colour error image.
     Diff(diff::DiffArgs),
+    /// Describe an image: size, channels, chromaticities, min/max/mean, NaN/Inf, metadata.
+    Info(info::InfoArgs),
+    /// Convert between EXR and PNG (exposure, sRGB curve, chromaticities).
+    Convert(convert::ConvertArgs),
     /// Print the render plan of a scene: per-λ work, what is factored out, what is skipped.
     Plan(plan::PlanArgs),
     /// Render a scene to an EXR or PNG image.
@@ -39,18 +53,29 @@ enum Command {
     Brdf(brdf::BrdfArgs),
     /// Exact conductor Fresnel reflectance (F, Rs, Rp) of a metal id or of n + ik, in f64.
     Fresnel(fresnel::FresnelArgs),
+    /// The bundled metals: ids, datasets, wavelength ranges, sources and licences.
+    Metals(metals::MetalsArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(completions::CompletionsArgs),
+    /// Print the man page (or write one per subcommand with --out DIR).
+    Man(completions::ManArgs),
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Convergence(a) => convergence::run(a),
         Command::Diff(a) => diff::run(a),
+        Command::Info(a) => info::run(a),
+        Command::Convert(a) => convert::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Render(a) => render::run(a),
         Command::Report(a) => report::run(a),
         Command::Xyz(a) => xyz::run(a),
         Command::Fresnel(a) => fresnel::run(a),
         Command::Brdf(a) => brdf::run(a),
+        Command::Metals(a) => metals::run(a),
+        Command::Completions(a) => completions::completions(a),
+        Command::Man(a) => completions::man(a),
     }
 }
 
@@ -97,12 +122,19 @@ fn usage_error(e: clap::Error) -> i32 {
             let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
             let first = lines.next().unwrap_or("usage error");
             let mut first = first.strip_prefix("error: ").unwrap_or(first).to_string();
+            let rest: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage:")).collect();
+            // clap's suggestion ("tip: a similar argument exists: '--threads'") stays in the line
+            let tips: Vec<&str> = rest.iter().filter_map(|l| l.strip_prefix("tip: ")).collect();
             // "the following required arguments were not provided:" lists them on the next lines
             if first.ends_with(':') {
-                let items: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage:")).collect();
+                let items: Vec<&str> = rest.iter().copied().filter(|l| !l.starts_with("tip: ")).collect();
                 first = format!("{} {}", first, items.join(", "));
             }
-            eprintln!("error: {first} (see `prism --help`)");
+            let mut hint = tips.join("; ");
+            if !hint.is_empty() {
+                hint.push_str("; ");
+            }
+            eprintln!("error: {first} ({hint}see `prism --help`)");
             2
         }
     }

@@ -21,7 +21,7 @@ pub struct ReportArgs {
 
 #[derive(Subcommand, Debug)]
 enum ReportKind {
-    /// Metal highlights: the lecture's models side by side against the spectral answer.
+    /// Metal highlights: the classic local-illumination models side by side against the spectral answer.
     Metals(MetalsArgs),
 }
 
@@ -31,7 +31,7 @@ pub struct MetalsArgs {
     /// Output directory (created if missing): index.html and its files.
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
-    /// Comma-separated metal ids (conventions §7).
+    /// Comma-separated metal ids (see `prism metals`).
     #[arg(long, default_value = "Cu,Ni,Au,Ag,Al")]
     metals: String,
     /// Comma-separated columns: phong, blinn-phong, ct-schlick-rgb, ct-spectral (always

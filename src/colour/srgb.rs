@@ -24,17 +24,27 @@ pub const SRGB_TO_XYZ: DMat3 = DMat3::from_cols_array(&[
 pub const D65_XY: [f64; 2] = [0.3127, 0.3290];
 
 #[inline]
+/// XYZ (Y_white = 1) → linear sRGB by [`XYZ_TO_SRGB`].
 pub fn xyz_to_linear_srgb(xyz: Xyz) -> LinearRgb {
     XYZ_TO_SRGB * xyz
 }
 
 #[inline]
+/// Linear sRGB → XYZ by [`SRGB_TO_XYZ`].
 pub fn linear_srgb_to_xyz(rgb: LinearRgb) -> Xyz {
     SRGB_TO_XYZ * rgb
 }
 
 /// sRGB encoding (inverse EOTF), unclipped, exactly as colour's `eotf_inverse_sRGB`: the linear
 /// segment 12.92·L applies to every L ≤ 0.0031308, negative values included.
+///
+/// ```
+/// use prism::colour::srgb::{decode, encode};
+///
+/// assert!((encode(0.0031308) - 0.04045).abs() < 1e-6); // the two segments meet
+/// assert!((encode(0.18) - 0.461356).abs() < 1e-6); // middle grey
+/// assert!((decode(encode(0.5)) - 0.5).abs() < 1e-12);
+/// ```
 #[inline]
 pub fn encode(l: f64) -> f64 {
     if l <= 0.0031308 { 12.92 * l } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }
@@ -47,10 +57,12 @@ pub fn decode(v: f64) -> f64 {
     if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
+/// [`encode`] on each channel.
 pub fn encode_rgb(rgb: LinearRgb) -> DVec3 {
     DVec3::new(encode(rgb.x), encode(rgb.y), encode(rgb.z))
 }
 
+/// [`decode`] on each channel.
 pub fn decode_rgb(rgb: DVec3) -> LinearRgb {
     DVec3::new(decode(rgb.x), decode(rgb.y), decode(rgb.z))
 }

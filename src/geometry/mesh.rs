@@ -22,6 +22,7 @@ use crate::error::InputError;
 pub struct TriangleMesh {
     /// Where the mesh came from (file name or a label), for messages.
     pub name: String,
+    /// Vertex positions (world space).
     pub positions: Vec<Vec3>,
     /// Unit per-vertex normals, when the source had them.
     pub normals: Option<Vec<Vec3>>,
@@ -202,6 +203,7 @@ impl TriangleMesh {
         self
     }
 
+    /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len()
     }

@@ -43,7 +43,10 @@ fn channel(name: &str, values: Vec<f32>, half: bool, report: &mut WriteReport) -
     } else {
         FlatSamples::F32(clean)
     };
-    AnyChannel::new(name, samples)
+    let mut ch = AnyChannel::new(name, samples);
+    // pLinear marks perceptually linear channels (chroma); radiometric values are not.
+    ch.quantize_linearly = false;
+    ch
 }
 
 /// Write `img` to `path` (already a temporary name).
@@ -86,7 +89,7 @@ pub fn write(img: &LinearImage, path: &Path, opts: &WriteOptions) -> Result<Writ
 }
 
 /// Read back the R, G, B (and A, XYZ) channels and the text attributes of an EXR written by
-/// [`write`] (used by tests and `prism diff`).
+/// [`write()`] (used by tests and `prism diff`).
 pub fn read(path: &Path) -> Result<LinearImage, Error> {
     let img = read_all_flat_layers_from_file(path).map_err(|e| {
         Error::Input(crate::error::InputError::msg(format!("{}: cannot read EXR: {e}", path.display())))

@@ -3,6 +3,8 @@
 //! Every file is written to a temporary name in the target directory and renamed, so a failed
 //! or interrupted write never leaves a partial output.
 
+pub mod chromaticities;
+pub mod exposure;
 pub mod exr_out;
 pub mod paths;
 pub mod png_out;
@@ -16,7 +18,9 @@ use crate::error::{Error, InputError};
 /// A finished picture: linear sRGB (render convention), optional coverage and XYZ.
 #[derive(Clone, Debug, Default)]
 pub struct LinearImage {
+    /// Width in pixels.
     pub width: usize,
+    /// Height in pixels.
     pub height: usize,
     /// Row-major, top row first.
     pub rgb: Vec<[f32; 3]>,
@@ -31,7 +35,9 @@ pub struct LinearImage {
 /// Which file format an output path asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// OpenEXR (linear values).
     Exr,
+    /// PNG (sRGB-encoded).
     Png,
 }
 

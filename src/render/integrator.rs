@@ -35,6 +35,7 @@ use crate::scene::{Filter, LightSample, Scene};
 pub struct SampleValue {
     /// Film position (pixels).
     pub film: (f64, f64),
+    /// The sample's XYZ.
     pub xyz: DVec3,
     /// 1 when the camera ray hit geometry.
     pub coverage: f64,
@@ -43,6 +44,7 @@ pub struct SampleValue {
 /// A light that reaches a shading point.
 #[derive(Clone, Copy, Debug)]
 pub struct LitLight {
+    /// Index of the light in the scene.
     pub light: usize,
     /// ω_i in the shading frame.
     pub wi_l: Vec3,
@@ -54,8 +56,11 @@ pub struct LitLight {
 
 /// Everything a worker needs, shared read-only.
 pub struct Context<'a> {
+    /// The scene being rendered.
     pub scene: &'a Scene,
+    /// Its geometry (shapes and BVH).
     pub world: &'a World,
+    /// Its render plan.
     pub plan: &'a Plan,
     /// The spectral estimator of the scene's mode.
     estimator: Estimator,
@@ -69,6 +74,7 @@ pub struct Context<'a> {
 }
 
 impl<'a> Context<'a> {
+    /// Everything the pixel loop needs: the estimator of the scene's mode built from the plan, and each object's shading surface (an error if the plan was built for another mode).
     pub fn new(scene: &'a Scene, world: &'a World, plan: &'a Plan) -> Result<Context<'a>, Error> {
         if plan.mode != scene.settings.spectral {
             return Err(Error::Internal(format!(
@@ -85,6 +91,7 @@ impl<'a> Context<'a> {
         Ok(Context { scene, world, plan, estimator, vertex_estimator, surfaces, direct })
     }
 
+    /// Write the precomputation counters into `stats`.
     pub fn fill_precompute_stats(&self, stats: &mut Stats) {
         self.estimator.add_precompute_stats(stats);
         if let Some(v) = &self.vertex_estimator {
@@ -102,26 +109,32 @@ impl<'a> Context<'a> {
         self.vertex_estimator.as_ref().unwrap_or(&self.estimator)
     }
 
+    /// Empty scratch buffers for one worker.
     pub fn scratch(&self) -> Scratch {
         Scratch::default()
     }
 
+    /// Samples per pixel (at least 1).
     pub fn spp(&self) -> u32 {
         self.scene.settings.spp.max(1)
     }
 
+    /// The pixel filter.
     pub fn filter(&self) -> Filter {
         self.scene.settings.filter
     }
 
+    /// Image width in pixels.
     pub fn width(&self) -> u32 {
         self.scene.camera.width
     }
 
+    /// Image height in pixels.
     pub fn height(&self) -> u32 {
         self.scene.camera.height
     }
 
+    /// How object `object` is shaded, with its caches.
     pub fn surface(&self, object: usize) -> &Surface {
         &self.surfaces[object]
     }
@@ -135,10 +148,30 @@ impl<'a> Context<'a> {
             return false;
         }
         counters.shadow_rays += 1;
+        let moved;
+        let from = match self.terminator_fix(hit).then(|| self.world.terminator_origin(hit)).flatten() {
+            Some(p) => {
+                // Hanika 2021: only the origin moves, above the facet on the implied smooth
+                // surface; its error bound grows by the f32 rounding of the offset point, and
+                // the epsilon step follows the shading normal (the side the light is on)
+                let p_error = hit.p_error + p.abs() * crate::geometry::gamma(4);
+                moved = Hit { p, p_error, ng: hit.ns, ..*hit };
+                &moved
+            }
+            None => hit,
+        };
         match ls.p_light {
-            Some(p) => self.world.occluded(hit, p.as_vec3()),
-            None => self.world.occluded_dir(hit, ls.wi.as_vec3()),
+            Some(p) => self.world.occluded(from, p.as_vec3()),
+            None => self.world.occluded_dir(from, ls.wi.as_vec3()),
         }
+    }
+
+    /// Whether `hit` takes the shadow terminator fix: the scene asks for it and the object is a
+    /// Phong-shaded mesh with vertex normals. Such a hit is lit wherever its shading normal
+    /// faces the light (not only its facet), and its shadow rays start at Hanika 2021's point.
+    fn terminator_fix(&self, hit: &Hit) -> bool {
+        let phong = self.plan.shading.get(hit.object as usize) == Some(&crate::scene::ShadingMode::Phong);
+        self.scene.settings.terminator_offset && phong && self.world.terminator_origin(hit).is_some()
     }
 
     /// The lights reaching surface point `hit` (normals already on the viewer's side) seen from
@@ -163,7 +196,9 @@ impl<'a> Context<'a> {
             }
             let ls = light.sample(hit.p.as_dvec3());
             let wi = ls.wi.as_vec3();
-            if hit.ng.dot(wi) <= 0.0 {
+            // a light below the facet is the facets' self-shadowing; with the terminator fix a
+            // shadow ray from the smooth surface decides instead
+            if hit.ng.dot(wi) <= 0.0 && !self.terminator_fix(hit) {
                 continue;
             }
             let wi_l = frame.to_local(wi);

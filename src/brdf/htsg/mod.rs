@@ -48,6 +48,7 @@ use super::{Brdf, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, 
 use crate::error::InputError;
 use crate::spectrum::{ComplexIor, Spectrum};
 
+/// The model's registry entry: id, parameters, citation.
 pub const INFO: ModelInfo = ModelInfo {
     id: "htsg",
     name: "He-Torrance-Sillion-Greenberg",
@@ -150,7 +151,7 @@ pub struct PairGeometry {
     pub cos_half: f64,
     /// G S / (π cosθ_i cosθ_r).
     pub weight: f64,
-    /// Effective roughness σ [µm].
+    /// Effective roughness σ \[µm\].
     pub sigma: f64,
 }
 
