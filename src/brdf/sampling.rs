@@ -35,9 +35,15 @@ pub enum Lobe {
     /// Microfacet normals from `D(h) cosθ_h`.
     Microfacet(Ndf),
     /// `cos^n` about the mirror direction of ω_o.
-    Phong { exponent: f64 },
+    Phong {
+        /// The lobe's exponent n.
+        exponent: f64,
+    },
     /// `cos^n θ_h` of the half vector.
-    BlinnPhong { exponent: f64 },
+    BlinnPhong {
+        /// The lobe's exponent n.
+        exponent: f64,
+    },
 }
 
 impl Lobe {

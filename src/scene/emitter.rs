@@ -27,13 +27,36 @@ const SIN2_SMALL_CONE: f64 = 0.000_685_230_65;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum EmitterShape {
     /// A sphere, emitting along its outward normal.
-    Sphere { center: DVec3, radius: f64 },
+    Sphere {
+        /// Centre (m).
+        center: DVec3,
+        /// Radius (m).
+        radius: f64,
+    },
     /// An affine image of the unit disk in z = 0: centre `c`, axis vectors `ex`, `ey` (images of
     /// +x, +y), unit normal `n`.
-    Disk { c: DVec3, ex: DVec3, ey: DVec3, n: DVec3 },
+    Disk {
+        /// Centre (m).
+        c: DVec3,
+        /// Image of +x (m).
+        ex: DVec3,
+        /// Image of +y (m).
+        ey: DVec3,
+        /// Unit normal, the emitting side.
+        n: DVec3,
+    },
     /// An affine image of `[−1, 1]²` in z = 0 (a parallelogram): centre `c`, half-edge vectors
     /// `ex`, `ey`, unit normal `n`.
-    Rectangle { c: DVec3, ex: DVec3, ey: DVec3, n: DVec3 },
+    Rectangle {
+        /// Centre (m).
+        c: DVec3,
+        /// Image of +x (m).
+        ex: DVec3,
+        /// Image of +y (m).
+        ey: DVec3,
+        /// Unit normal, the emitting side.
+        n: DVec3,
+    },
 }
 
 /// A point sampled on an emitter, seen from a reference point.
