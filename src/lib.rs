@@ -19,5 +19,6 @@ pub mod render;
 pub mod report;
 pub mod scene;
 pub mod spectrum;
+pub mod stability;
 
 pub use error::{Error, InputError, Location, Result};

@@ -11,6 +11,32 @@ mod mitsuba_common;
 use mitsuba_common::{error, load_ok, wrap};
 
 #[test]
+fn roughness_below_mitsubas_floor_is_held_there_with_a_note() {
+    let shape = |b: &str| wrap(&format!(r#"<shape type="sphere">{b}</shape>"#));
+    // Mitsuba's microfacet.h holds α ≥ 1e-4: D(n) = 1/(π α²) at 1e-4, not at 1e-6
+    for (plugin, body) in [
+        ("roughconductor", r#"<float name="alpha" value="1e-6"/>"#),
+        ("roughconductor", r#"<float name="alpha_u" value="1e-6"/><float name="alpha_v" value="1e-6"/>"#),
+        ("roughplastic", r#"<float name="alpha" value="1e-6"/>"#),
+    ] {
+        let l = load_ok(&shape(&format!(r#"<bsdf type="{plugin}">{body}</bsdf>"#)));
+        assert!(
+            l.notes.iter().any(|n| n.contains("below Mitsuba's roughness floor") && n.contains("0.0001")),
+            "{plugin}: {:?}",
+            l.notes
+        );
+        if plugin == "roughconductor" {
+            let f = l.scene.materials[0].brdf.eval_one(Vec3::Z, Vec3::Z, 550.0);
+            let d = 1.0 / (std::f32::consts::PI * 1e-8);
+            assert!((f / (d / 4.0) - 1.0).abs() < 1e-4, "{f}");
+        }
+    }
+    // α = 10 is Mitsuba's too, kept, without a note
+    let l = load_ok(&shape(r#"<bsdf type="roughconductor"><float name="alpha" value="10"/></bsdf>"#));
+    assert!(!l.notes.iter().any(|n| n.contains("roughness")), "{:?}", l.notes);
+}
+
+#[test]
 fn bsdf_mapping() {
     let shape = |b: &str| wrap(&format!(r#"<shape type="sphere">{b}</shape>"#));
     // Mitsuba material names → conventions §7 ids

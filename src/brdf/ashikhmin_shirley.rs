@@ -85,8 +85,16 @@ pub const INFO: ModelInfo = ModelInfo {
             "R_s, specular reflectance at normal incidence (Schlick F0)",
         ),
         ParamSpec::spectrum("rd", 0.5, (0.0, 1.0), "R_d, diffuse reflectance of the substrate"),
-        ParamSpec::float("nu", 100.0, "1", (0.0, 1e7), "n_u, Phong exponent along the tangent (x)"),
-        ParamSpec::float("nv", 100.0, "1", (0.0, 1e7), "n_v, Phong exponent along the bitangent (y)"),
+        ParamSpec::float("nu", 100.0, "1", (0.0, f64::INFINITY), "n_u, Phong exponent along the tangent (x)")
+            .non_negative(),
+        ParamSpec::float(
+            "nv",
+            100.0,
+            "1",
+            (0.0, f64::INFINITY),
+            "n_v, Phong exponent along the bitangent (y)",
+        )
+        .non_negative(),
         ParamSpec::choice(
             "fresnel",
             &["schlick", "conductor"],
@@ -100,14 +108,21 @@ pub const INFO: ModelInfo = ModelInfo {
             MetalUse { when: Some(("fresnel", "conductor")), unless_given: Some("k") },
             "conductor n(λ) + ik(λ) by metal id (Cu, Ni, Au, ...) or file (fresnel = conductor)",
         ),
-        ParamSpec::spectrum("eta", 1.0, (0.01, 100.0), "n(λ) of the conductor, with k (instead of metal)")
-            .optional(),
+        ParamSpec::spectrum(
+            "eta",
+            1.0,
+            (0.0, f64::INFINITY),
+            "n(λ) of the conductor, with k (instead of metal)",
+        )
+        .positive()
+        .optional(),
         ParamSpec::spectrum(
             "k",
             0.0,
-            (0.0, 1000.0),
+            (0.0, f64::INFINITY),
             "k(λ), extinction coefficient of the conductor, with eta",
         )
+        .non_negative()
         .optional(),
     ],
     build,

@@ -37,14 +37,21 @@ pub const INFO: ModelInfo = ModelInfo {
                T. S. Trowbridge, K. P. Reitz, JOSA 65(5), 1975",
     summary: "ellipsoidal microfacets D3 = (c3^2/(cos^2 a (c3^2-1)+1))^2 with V-groove G and Fresnel",
     params: &[
-        ParamSpec::float("c3", 0.3, "1", (1e-4, 1.0), "c₃, eccentricity of the ellipsoidal facets"),
+        ParamSpec::float("c3", 0.3, "1", (0.0, f64::INFINITY), "c₃, eccentricity of the ellipsoidal facets")
+            .positive_up_to(1.0),
         ParamSpec::choice(
             "normalization",
             &["blinn1977", "normalized"],
             "blinn1977",
             "blinn1977: k_s D₃ G F/((N·L)(N·E)); normalized: D₃/(π c₃²) and the 1/4 (GGX, α = c₃)",
         ),
-        ParamSpec::spectrum("eta", 1.5, (0.01, 100.0), "η, relative index of refraction of the facets"),
+        ParamSpec::spectrum(
+            "eta",
+            1.5,
+            (0.0, f64::INFINITY),
+            "η, relative index of refraction of the facets",
+        )
+        .positive(),
         ParamSpec::float("ks", 1.0, "1", (0.0, 1.0), "k_s, scale of the specular component"),
         ParamSpec::spectrum("rd", 0.0, (0.0, 1.0), "rd, albedo of the Lambertian component: rd/π"),
     ],
@@ -99,7 +106,10 @@ impl Blinn {
         let d = d3(h.z, self.c3);
         let norm = if self.normalized { 4.0 * PI * self.c3 * self.c3 } else { 1.0 };
         let value = self.ks * d * v_cavity(l, v, h) / (norm * l.z * v.z);
-        Some((if value.is_finite() { value } else { 0.0 }, v.dot(h).clamp(0.0, 1.0)))
+        Some((
+            super::guard::at_most(super::guard::finite_or(value, 0.0), super::cook_torrance::MAX_LOBE),
+            v.dot(h).clamp(0.0, 1.0),
+        ))
     }
 }
 

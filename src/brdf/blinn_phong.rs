@@ -36,8 +36,9 @@ use crate::error::InputError;
 use crate::spectrum::Spectrum;
 
 const PARAMS: &[ParamSpec] = &[
-    ParamSpec::spectrum("ks", 0.5, (0.0, 1e3), "k_s, specular coefficient"),
-    ParamSpec::float("alpha", 32.0, "1", (0.0, 1e6), "α (Blinn's c₁), exponent of (n·h)^α"),
+    ParamSpec::spectrum("ks", 0.5, (0.0, f64::INFINITY), "k_s, specular coefficient").non_negative(),
+    ParamSpec::float("alpha", 32.0, "1", (0.0, f64::INFINITY), "α (Blinn's c₁), exponent of (n·h)^α")
+        .non_negative(),
     DIFFUSE_ALBEDO,
     DIFFUSE_KD,
 ];
@@ -122,8 +123,13 @@ pub fn cos_pow_half(wi: Vec3, wo: Vec3, alpha: f32) -> f32 {
     if alpha == 0.0 {
         return 1.0;
     }
-    if !(h.sin2 < 1.0) {
-        return 0.0;
+    if h.sin2 >= 0.5 {
+        if !(h.cos2 > 0.0) {
+            return 0.0;
+        }
+        // far from the peak, cos²θ_h itself: sin²θ_h = 1 − 2·10⁻¹⁴ (both directions at
+        // cosθ = 10⁻⁷) rounds to 1 in f32 and the power to 0, not to (n·h)^α = 1.4·10⁻⁷
+        return (0.5 * alpha as f64 * h.cos2.ln()).exp() as f32;
     }
     // sin²θ_h carries the f64 accuracy into f32 (relative 6e-8); the power itself in f32
     (0.5 * alpha * (-(h.sin2 as f32)).ln_1p()).exp()
@@ -165,6 +171,24 @@ impl BlinnPhong {
 mod tests {
     use super::*;
     use crate::brdf::{ParamValue, direction_deg};
+
+    #[test]
+    fn small_half_vector_cosines_keep_their_digits() {
+        // both directions at cosθ = 1e-7, 90° apart in azimuth: n·h = 1e-7·√2 (sin²θ_h rounds
+        // to 1 in f32, which made the power 0)
+        let s = (1.0f64 - 1e-14).sqrt() as f32;
+        let (wi, wo) = (Vec3::new(s, 0.0, 1e-7), Vec3::new(0.0, s, 1e-7));
+        let h = (wi.as_dvec3() + wo.as_dvec3()).normalize();
+        let got = cos_pow_half(wi, wo, 1.0) as f64;
+        assert!((got - h.z).abs() < 1e-6 * h.z && h.z > 1.4e-7, "{got} vs {}", h.z);
+        let got = cos_pow_half(wi, wo, 3.0) as f64;
+        assert!((got - h.z.powi(3)).abs() < 1e-6 * h.z.powi(3), "{got}");
+        // cosθ = 1e-30, 1.2e-16 rad off the mirror plane: sin²θ_h rounds to 1 even in f64
+        let (wi, wo) = (Vec3::new(1.0, 0.0, 1e-30), Vec3::new(-1.0, 1.2e-16, 1e-30));
+        let h = (wi.as_dvec3() + wo.as_dvec3()).normalize();
+        let got = cos_pow_half(wi, wo, 1.0) as f64;
+        assert!((got - h.z).abs() < 1e-6 * h.z && h.z > 1e-14, "{got} vs {}", h.z);
+    }
 
     #[test]
     fn normalization_limits() {

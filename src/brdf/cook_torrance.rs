@@ -89,6 +89,11 @@ pub struct CookTorrance {
     id: &'static str,
 }
 
+/// Saturation of the specular lobe [sr⁻¹], far above any physical value, so that the f32 lanes
+/// stay finite where 1/(4 cosθ_i cosθ_o) of two f32 grazing directions (cosθ down to 10⁻⁴⁵)
+/// would overflow them (counted by [`super::guard`]).
+pub const MAX_LOBE: f64 = 1e30;
+
 const FRESNEL: &[&str] = &["dielectric", "schlick", "conductor"];
 const NORMALIZATION: &[&str] = &["ct1982", "walter2007"];
 const DISTRIBUTION: &[&str] = &["beckmann", "ggx", "mixture"];
@@ -139,25 +144,47 @@ pub const INFO: ModelInfo = ModelInfo {
             "exact",
             "Smith G1: exact (erfc / closed form) or Mitsuba's rational Beckmann fit",
         ),
-        ParamSpec::float("alpha", 0.2, "1", (1e-4, 4.0), "m / α, rms slope (Beckmann) or GGX roughness"),
-        ParamSpec::float("alpha_u", 0.2, "1", (1e-4, 4.0), "α along the tangent (x); needs alpha_v")
+        ParamSpec::float(
+            "alpha",
+            0.2,
+            "1",
+            (0.0, f64::INFINITY),
+            "m / α, rms slope (Beckmann) or GGX roughness",
+        )
+        .positive(),
+        ParamSpec::float("alpha_u", 0.2, "1", (0.0, f64::INFINITY), "α along the tangent (x); needs alpha_v")
+            .positive()
             .optional(),
-        ParamSpec::float("alpha_v", 0.2, "1", (1e-4, 4.0), "α along the bitangent (y); needs alpha_u")
-            .optional(),
-        ParamSpec::float("m1", 0.4, "1", (1e-4, 4.0), "mixture: rms slope m_1"),
+        ParamSpec::float(
+            "alpha_v",
+            0.2,
+            "1",
+            (0.0, f64::INFINITY),
+            "α along the bitangent (y); needs alpha_u",
+        )
+        .positive()
+        .optional(),
+        ParamSpec::float("m1", 0.4, "1", (0.0, f64::INFINITY), "mixture: rms slope m_1").positive(),
         ParamSpec::float("w1", 0.4, "1", (0.0, 1.0), "mixture: weight w_1"),
-        ParamSpec::float("m2", 0.2, "1", (1e-4, 4.0), "mixture: rms slope m_2"),
+        ParamSpec::float("m2", 0.2, "1", (0.0, f64::INFINITY), "mixture: rms slope m_2").positive(),
         ParamSpec::float("w2", 0.6, "1", (0.0, 1.0), "mixture: weight w_2"),
-        ParamSpec::float("m3", 0.1, "1", (1e-4, 4.0), "mixture: rms slope m_3"),
+        ParamSpec::float("m3", 0.1, "1", (0.0, f64::INFINITY), "mixture: rms slope m_3").positive(),
         ParamSpec::float("w3", 0.0, "1", (0.0, 1.0), "mixture: weight w_3 (Σ w = 1)"),
         ParamSpec::spectrum(
             "eta",
             1.5,
-            (0.01, 100.0),
+            (0.0, f64::INFINITY),
             "η, relative index of refraction (dielectric Fresnel); n(λ) of a conductor with k",
-        ),
-        ParamSpec::spectrum("k", 0.0, (0.0, 1000.0), "k(λ), extinction coefficient: conductor η = eta + ik")
-            .optional(),
+        )
+        .positive(),
+        ParamSpec::spectrum(
+            "k",
+            0.0,
+            (0.0, f64::INFINITY),
+            "k(λ), extinction coefficient: conductor η = eta + ik",
+        )
+        .non_negative()
+        .optional(),
         ParamSpec::metal(
             "metal",
             "Cu",
@@ -345,7 +372,7 @@ impl CookTorrance {
             Normalization::Walter2007 => c.distribution.d(h) * g / (4.0 * l.z * v.z),
         };
         let value = c.s * value;
-        Some((if value.is_finite() { value } else { 0.0 }, v.dot(h).clamp(0.0, 1.0)))
+        Some((super::guard::at_most(super::guard::finite_or(value, 0.0), MAX_LOBE), v.dot(h).clamp(0.0, 1.0)))
     }
 }
 

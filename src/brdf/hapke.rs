@@ -87,9 +87,10 @@ pub const INFO: ModelInfo = ModelInfo {
             "h",
             0.06,
             "1",
-            (1e-4, 10.0),
+            (0.0, f64::INFINITY),
             "h, angular width of the surge: B = B₀/(1 + tan(g/2)/h)",
-        ),
+        )
+        .positive(),
         ParamSpec::choice(
             "phase",
             PHASES,

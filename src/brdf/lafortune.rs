@@ -63,8 +63,8 @@ const fn lobe(
         ParamSpec::float(names[0], c[0], "1", (-1.0, 1.0), docs[0]),
         ParamSpec::float(names[1], c[1], "1", (-1.0, 1.0), docs[1]),
         ParamSpec::float(names[2], c[2], "1", (-1.0, 1.0), docs[2]),
-        ParamSpec::spectrum(names[3], n, (0.0, 1e7), docs[3]),
-        ParamSpec::spectrum(names[4], rho, (0.0, 1e7), docs[4]),
+        ParamSpec::spectrum(names[3], n, (0.0, f64::INFINITY), docs[3]).non_negative(),
+        ParamSpec::spectrum(names[4], rho, (0.0, f64::INFINITY), docs[4]).non_negative(),
     ]
 }
 

@@ -27,9 +27,10 @@ pub const INFO: ModelInfo = ModelInfo {
         ParamSpec::spectrum(
             "kd",
             0.0,
-            (0.0, 1e3),
+            (0.0, f64::INFINITY),
             "k_d, the lecture's raw coefficient: f = k_d (no 1/π); exclusive with albedo",
         )
+        .non_negative()
         .optional(),
     ],
     build,

@@ -28,15 +28,18 @@
 //!   is the exact closed form (Mitsuba uses the exact one there too). A mixture's Λ is the
 //!   weighted sum of its components' Λ (Λ is linear in the slope distribution).
 //!
-//! Numerics: everything is f64; α is clamped to [`ALPHA_MIN`] = 1e-4 (as Mitsuba); Λ is
+//! Numerics: everything is f64; α is clamped to [`ALPHA_MIN`] = 1e-7 (the f32 resolution of
+//! directions; Mitsuba clamps at 1e-4, and prism's Mitsuba reader with it); Λ is
 //! computed from `a` (never from tanθ), so grazing directions give G1 → 0 without Inf/NaN.
 
 use std::f64::consts::PI;
 
 use glam::DVec3;
 
-/// Smallest roughness (Mitsuba 3 clamps to the same value).
-pub const ALPHA_MIN: f64 = 1e-4;
+/// Smallest roughness the distributions use: below it a lobe is narrower than an f32 direction
+/// resolves (6·10⁻⁸ rad), and D's peak 1/(π α²) stays far inside f32 (3·10¹³ sr⁻¹). Mitsuba 3
+/// clamps at 10⁻⁴ (`microfacet.h`); prism's Mitsuba reader does the same, with a note.
+pub const ALPHA_MIN: f64 = 1e-7;
 
 /// Shape of a microfacet normal distribution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -264,7 +267,9 @@ pub fn half_vector_f64(wi: glam::Vec3, wo: glam::Vec3) -> Option<(DVec3, DVec3, 
     let v = wo.as_dvec3().normalize_or_zero();
     let s = l + v;
     let n2 = s.length_squared();
-    (n2 > 1e-30).then(|| (l, v, s / n2.sqrt()))
+    // any non-zero sum has a direction: both directions at cosθ = 1e-30, nearly opposite,
+    // have |l + v|² ≈ 1e-32, and their lobe value is large, not 0
+    (n2 > 0.0 && n2.is_finite()).then(|| (l, v, s / n2.sqrt()))
 }
 
 /// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n, f64).
@@ -438,12 +443,25 @@ mod tests {
     }
 
     #[test]
+    fn grazing_nearly_opposite_directions_have_a_half_vector() {
+        // cosθ = 1e-30 on both sides, 1.2e-16 rad off the mirror plane: |l + v|² ≈ 1.5e-32
+        let wi = glam::Vec3::new(1.0, 0.0, 1e-30);
+        let wo = glam::Vec3::new(-1.0, 1.2e-16, 1e-30);
+        let (_, _, h) = half_vector_f64(wi, wo).expect("a direction");
+        assert!((h.length() - 1.0).abs() < 1e-15 && h.z > 0.0 && h.y > 0.99, "{h:?}");
+        assert!(half_vector_f64(wi, -wi).is_none());
+    }
+
+    #[test]
     fn tiny_alpha_is_finite() {
         for kind in [NdfKind::Beckmann, NdfKind::Ggx] {
-            let n = Ndf::isotropic(kind, 1e-6); // clamped to 1e-4
-            assert_eq!(n.alpha_u, ALPHA_MIN);
+            // α = 1e-6 is kept (Mitsuba's 1e-4 floor is its reader's business), 1e-9 is held at
+            // the f32 resolution of directions
+            let n = Ndf::isotropic(kind, 1e-6);
+            assert_eq!(n.alpha_u, 1e-6);
             let peak = n.d(DVec3::Z);
-            assert!(peak.is_finite() && (peak - 1.0 / (PI * 1e-8)).abs() < 1e-3 * peak);
+            assert!(peak.is_finite() && (peak - 1.0 / (PI * 1e-12)).abs() < 1e-3 * peak);
+            assert_eq!(Ndf::isotropic(kind, 1e-9).alpha_u, ALPHA_MIN);
             let off = n.d(DVec3::new(0.3, 0.0, 0.95).normalize());
             assert!(off.is_finite() && off >= 0.0 && off < 1e-3 * peak);
         }

@@ -49,9 +49,10 @@ pub const INFO: ModelInfo = ModelInfo {
             "k",
             0.8,
             "1",
-            (0.0, 100.0),
+            (0.0, f64::INFINITY),
             "k, Minnaert's exponent: 1 Lambert, > 1 limb darkening, < 1 velvet (no energy claim)",
-        ),
+        )
+        .non_negative(),
     ],
     build,
 };
@@ -78,7 +79,7 @@ impl Minnaert {
         let mi = wi.z as f64 / wi.as_dvec3().length();
         let mo = wo.z as f64 / wo.as_dvec3().length();
         let k = self.k;
-        ((k + 1.0) / (2.0 * PI) * (mi * mo).powf(k - 1.0)).min(MAX_FACTOR)
+        super::guard::at_most((k + 1.0) / (2.0 * PI) * (mi * mo).powf(k - 1.0), MAX_FACTOR)
     }
 }
 

@@ -33,6 +33,7 @@ pub mod blinn_phong;
 pub mod conductor;
 pub mod cook_torrance;
 pub mod fresnel;
+pub mod guard;
 pub mod hapke;
 pub mod htsg;
 pub mod lafortune;

@@ -153,7 +153,7 @@ impl OrenNayar {
         if !self.full {
             let (a, b) = (1.0 - 0.5 * s / (s + 0.33), 0.45 * s / (s + 0.09));
             let l1 = (a + b * g.cos_phi.max(0.0) * g.sin_a * tan_b) / PI;
-            return (l1.min(MAX_FACTOR), 0.0);
+            return (super::guard::at_most(l1, MAX_FACTOR), 0.0);
         }
         let c1 = 1.0 - 0.5 * s / (s + 0.33);
         let k2 = 0.45 * s / (s + 0.09);
@@ -165,7 +165,7 @@ impl OrenNayar {
         let bracket = c1 + g.cos_phi * c2 * tan_b + (1.0 - g.cos_phi.abs()) * c3 * tan_half;
         let l1 = bracket.max(0.0) / PI;
         let l2 = 0.17 / PI * s / (s + 0.13) * (1.0 - g.cos_phi * b3 * b3);
-        (l1.min(MAX_FACTOR), l2)
+        (super::guard::at_most(l1, MAX_FACTOR), l2)
     }
 }
 

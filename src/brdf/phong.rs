@@ -57,19 +57,22 @@ pub const DIFFUSE_ALBEDO: ParamSpec = ParamSpec::spectrum(
 pub const DIFFUSE_KD: ParamSpec = ParamSpec::spectrum(
     "kd",
     0.0,
-    (0.0, 1e3),
+    (0.0, f64::INFINITY),
     "k_d, the lecture's raw diffuse coefficient: term k_d (no 1/π); exclusive with albedo",
 )
+.non_negative()
 .optional();
 
 const PARAMS: &[ParamSpec] = &[
     ParamSpec::spectrum(
         "ks",
         0.5,
-        (0.0, 1e3),
+        (0.0, f64::INFINITY),
         "k_s, specular coefficient (Phong's W, taken constant in angle)",
-    ),
-    ParamSpec::float("alpha", 32.0, "1", (0.0, 1e6), "α (Phong's n), specular exponent of (r·v)^α"),
+    )
+    .non_negative(),
+    ParamSpec::float("alpha", 32.0, "1", (0.0, f64::INFINITY), "α (Phong's n), specular exponent of (r·v)^α")
+        .non_negative(),
     DIFFUSE_ALBEDO,
     DIFFUSE_KD,
 ];
@@ -154,19 +157,26 @@ pub fn max_albedo_sum(diffuse: Option<&Diffuse>, ks: &Spectrum) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// `cos^α` of the angle between two unit vectors `a`, `b` (0 when the angle exceeds 90°),
-/// from `1 − cos = |a − b|²/2`: no cancellation near the peak, and first-order insensitive to
-/// |a|, |b| differing from 1 by rounding.
+/// `cos^α` of the angle between two unit vectors `a`, `b` (0 when the angle exceeds 90°).
+/// Near the peak (cos > ½) from `1 − cos = |a − b|²/2`: no cancellation, and first-order
+/// insensitive to |a|, |b| differing from 1 by rounding. Far from it the cosine itself, as the
+/// f64 dot product of the f32 inputs: there `1 − s` in f32 would keep only the leading digits
+/// of a small cosine (cos = 10⁻⁸ rounds to 0, which turned the lecture's k_s c^α/(n·l) = 100
+/// into 0 at grazing light).
 #[inline]
 pub fn cos_pow_between(a: Vec3, b: Vec3, alpha: f32) -> f32 {
     let s = 0.5 * (a - b).length_squared();
-    if !(s < 1.0) {
+    if s < 0.5 {
+        return if alpha == 0.0 { 1.0 } else { (alpha * (-s).ln_1p()).exp() };
+    }
+    let c = a.as_dvec3().dot(b.as_dvec3());
+    if !(c > 0.0) {
         return 0.0;
     }
     if alpha == 0.0 {
         return 1.0;
     }
-    (alpha * (-s).ln_1p()).exp()
+    (alpha as f64 * c.ln()).exp() as f32
 }
 
 /// The cosine a Phong-family highlight raises to α: `r·v` (Phong) or `n·h` (Blinn).
@@ -236,7 +246,14 @@ impl<C: HighlightCosine> PhongFamily<C> {
     #[inline]
     fn lobe(&self, wi: Vec3, wo: Vec3) -> f32 {
         let lobe = self.norm * C::cos_pow(wi, wo, self.alpha);
-        if self.normalized { lobe } else { lobe / wi.z.max(MIN_COS_LECTURE) }
+        if self.normalized {
+            lobe
+        } else {
+            if wi.z < MIN_COS_LECTURE {
+                super::guard::fired();
+            }
+            lobe / wi.z.max(MIN_COS_LECTURE)
+        }
     }
 }
 
@@ -316,6 +333,20 @@ mod tests {
 
     fn model(info: &ModelInfo, set: &[(&str, f64)]) -> Arc<dyn Brdf> {
         info.instantiate(set.iter().map(|(k, v)| (k.to_string(), ParamValue::Float(*v))).collect()).unwrap()
+    }
+
+    #[test]
+    fn small_mirror_cosines_keep_their_digits() {
+        // ω_i at cosθ = 1e-7, ω_o at cosθ = 0.1 across the plane: r·v = cosθ_i cosθ_o = 1e-8,
+        // so k_s (r·v)/(n·l) = 1000 · 1e-8 / 1e-7 = 100 (it was 0: 1 − s rounded to 0 in f32)
+        let b = model(&INFO, &[("ks", 1000.0), ("alpha", 1.0), ("albedo", 0.0)]);
+        let s = |c: f64| (1.0 - c * c).sqrt();
+        let wi = Vec3::new(s(1e-7) as f32, 0.0, 1e-7);
+        let wo = Vec3::new(0.0, s(0.1) as f32, 0.1);
+        let c = crate::brdf::reflect(wi).as_dvec3().dot(wo.as_dvec3());
+        let want = 1000.0 * c / wi.z as f64;
+        let got = b.eval_one(wi, wo, 550.0) as f64;
+        assert!((got - want).abs() < 1e-5 * want && want > 99.0, "{got} vs {want}");
     }
 
     #[test]

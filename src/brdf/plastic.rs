@@ -41,16 +41,18 @@ pub mod coating_params {
         "int_ior",
         1.49,
         "1",
-        (1e-3, 100.0),
+        (0.0, f64::INFINITY),
         "interior index of refraction (polypropylene 1.49)",
-    );
+    )
+    .positive();
     pub const EXT_IOR: ParamSpec = ParamSpec::float(
         "ext_ior",
         1.000277,
         "1",
-        (1e-3, 100.0),
+        (0.0, f64::INFINITY),
         "exterior index of refraction (air 1.000277)",
-    );
+    )
+    .positive();
     pub const DIFFUSE: ParamSpec =
         ParamSpec::spectrum("diffuse_reflectance", 0.5, (0.0, 1.0), "ρ, reflectance of the diffuse base");
     pub const SPECULAR: ParamSpec = ParamSpec::spectrum(
@@ -65,6 +67,7 @@ pub mod coating_params {
         default: ParamDefault::Bool(false),
         unit: "",
         range: (0.0, 0.0),
+        open_low: false,
         doc: "account for the colour shift of internal scattering: ρ/(1 − ρ F_dr) instead of ρ/(1 − F_dr)",
     };
 }

@@ -108,9 +108,10 @@ pub const INFO: ModelInfo = ModelInfo {
             "spacing",
             2.0,
             "r",
-            (1e-3, 1e3),
+            (0.0, f64::INFINITY),
             "d, distance between cylinder axes, in radii (≥ the chord 2√(2h − h²))",
-        ),
+        )
+        .positive(),
         ParamSpec::float(
             "axis_deg",
             0.0,
@@ -120,7 +121,14 @@ pub const INFO: ModelInfo = ModelInfo {
         ),
         ParamSpec::spectrum("albedo", 0.5, (0.0, 1.0), "ρ_d, diffuse albedo of the cylinders and floor"),
         ParamSpec::spectrum("ks", 0.3, (0.0, 1.0), "k_s, specular coefficient of the normalised Phong lobe"),
-        ParamSpec::float("alpha", 20.0, "1", (0.0, 1e4), "α, Phong exponent of the cylinders' own highlight"),
+        ParamSpec::float(
+            "alpha",
+            20.0,
+            "1",
+            (0.0, f64::INFINITY),
+            "α, Phong exponent of the cylinders' own highlight",
+        )
+        .non_negative(),
     ],
     build,
 };

@@ -79,8 +79,13 @@ pub struct ParamSpec {
     pub default: ParamDefault,
     /// Unit, or `1` for dimensionless.
     pub unit: &'static str,
-    /// Inclusive valid range (for spectra: at every wavelength of 360–830 nm).
+    /// Valid range (for spectra: at every wavelength of 360–830 nm), inclusive at both ends
+    /// unless [`open_low`](Self::open_low); an infinite end means unbounded. Ranges are the
+    /// physical domain of the parameter (e.g. a roughness α > 0, finite), not a comfort zone:
+    /// the models stay finite and non-negative over all of it (`prism stability` sweeps it).
     pub range: (f64, f64),
+    /// The lower end is excluded (`(lo, hi]`, e.g. α > 0).
+    pub open_low: bool,
     /// Symbol in the paper and meaning.
     pub doc: &'static str,
 }
@@ -93,7 +98,15 @@ impl ParamSpec {
         range: (f64, f64),
         doc: &'static str,
     ) -> Self {
-        ParamSpec { name, kind: ParamKind::Float, default: ParamDefault::Float(default), unit, range, doc }
+        ParamSpec {
+            name,
+            kind: ParamKind::Float,
+            default: ParamDefault::Float(default),
+            unit,
+            range,
+            open_low: false,
+            doc,
+        }
     }
 
     pub const fn spectrum(name: &'static str, default: f64, range: (f64, f64), doc: &'static str) -> Self {
@@ -103,6 +116,7 @@ impl ParamSpec {
             default: ParamDefault::Spectrum(default),
             unit: "1",
             range,
+            open_low: false,
             doc,
         }
     }
@@ -119,6 +133,7 @@ impl ParamSpec {
             default: ParamDefault::Choice(default),
             unit: "",
             range: (0.0, 0.0),
+            open_low: false,
             doc,
         }
     }
@@ -131,8 +146,46 @@ impl ParamSpec {
             default: ParamDefault::Metal(id),
             unit: "",
             range: (0.0, 0.0),
+            open_low: false,
             doc,
         }
+    }
+
+    /// The physical domain of a positive quantity: `(0, ∞)` (a roughness, an index of
+    /// refraction, a width).
+    pub const fn positive(mut self) -> Self {
+        self.range = (0.0, f64::INFINITY);
+        self.open_low = true;
+        self
+    }
+
+    /// `(0, hi]`: a positive quantity with a physical upper end (a roughness r ≤ 1).
+    pub const fn positive_up_to(mut self, hi: f64) -> Self {
+        self.range = (0.0, hi);
+        self.open_low = true;
+        self
+    }
+
+    /// `[0, ∞)`: a non-negative quantity without upper bound (an exponent, an extinction k).
+    pub const fn non_negative(mut self) -> Self {
+        self.range = (0.0, f64::INFINITY);
+        self.open_low = false;
+        self
+    }
+
+    /// The range as text: `[0, 1]`, `(0, ∞)`, `[0, ∞)`.
+    pub fn range_text(&self) -> String {
+        let (lo, hi) = self.range;
+        let end = |v: f64| if v.is_infinite() { "∞".to_string() } else { format!("{v}") };
+        let open = if self.open_low { '(' } else { '[' };
+        let close = if hi.is_infinite() { ')' } else { ']' };
+        format!("{open}{}, {}{close}", end(lo), end(hi))
+    }
+
+    /// Whether `x` lies in the range.
+    pub fn in_range(&self, x: f64) -> bool {
+        let (lo, hi) = self.range;
+        (if self.open_low { x > lo } else { x >= lo }) && x <= hi
     }
 
     pub const fn optional(mut self) -> Self {
@@ -302,9 +355,8 @@ impl Params {
 
 fn check(info: &ModelInfo, spec: &ParamSpec, v: ParamValue) -> Result<ParamValue, InputError> {
     let where_ = || format!("`{}` of model `{}`", spec.name, info.id);
-    let (lo, hi) = spec.range;
     let range_err = |what: String| {
-        InputError::msg(format!("{} is {what}, outside [{lo}, {hi}]", where_()))
+        InputError::msg(format!("{} is {what}, outside {}", where_(), spec.range_text()))
             .with_hint(spec.doc.to_string())
     };
     match (spec.kind, v) {
@@ -312,7 +364,7 @@ fn check(info: &ModelInfo, spec: &ParamSpec, v: ParamValue) -> Result<ParamValue
             if !x.is_finite() {
                 return Err(InputError::msg(format!("{} is not a finite number", where_())));
             }
-            if x < lo || x > hi {
+            if !spec.in_range(x) {
                 return Err(range_err(format!("{x}")));
             }
             Ok(ParamValue::Float(x))
@@ -325,7 +377,7 @@ fn check(info: &ModelInfo, spec: &ParamSpec, v: ParamValue) -> Result<ParamValue
             if !mn.is_finite() || !mx.is_finite() {
                 return Err(InputError::msg(format!("{} is not finite at every wavelength", where_())));
             }
-            if mn < lo || mx > hi {
+            if !spec.in_range(mn) || !spec.in_range(mx) {
                 return Err(range_err(format!("between {mn} and {mx} over 360–830 nm")));
             }
             Ok(ParamValue::Spectrum(s))

@@ -55,7 +55,14 @@ pub const INFO: ModelInfo = ModelInfo {
               transmittance and internal reflectance",
     params: &[
         ParamSpec::choice("distribution", &["beckmann", "ggx"], "beckmann", "D of the coating"),
-        ParamSpec::float("alpha", 0.1, "1", (1e-4, 4.0), "α, coating roughness (rms slope for Beckmann)"),
+        ParamSpec::float(
+            "alpha",
+            0.1,
+            "1",
+            (0.0, f64::INFINITY),
+            "α, coating roughness (rms slope for Beckmann)",
+        )
+        .positive(),
         coating_params::INT_IOR,
         coating_params::EXT_IOR,
         coating_params::DIFFUSE,
@@ -208,8 +215,12 @@ impl Brdf for RoughPlastic {
         }
     }
 
+    /// Not for η < 1: the 64-node transmittance table (Mitsuba's) cannot resolve the narrow
+    /// escape cone of a coating less dense than the outside, and its linear interpolation times
+    /// the 1/η² of the diffuse term gains energy (`prism stability` measured an albedo of 24.6
+    /// at GGX α = 10⁻⁴, η = 0.001). For η ≥ 1 the claim holds (`tests/brdf_models.rs`).
     fn claims_energy_conservation(&self) -> bool {
-        self.rho.max_visible() <= 1.0 && self.ks.max_visible() <= 1.0
+        self.rho.max_visible() <= 1.0 && self.ks.max_visible() <= 1.0 && self.eta >= 1.0
     }
 
     fn is_reciprocal(&self) -> bool {
@@ -311,4 +322,17 @@ pub fn coating_integral(ndf: &Ndf, mu: f64, eta: f64, reflect: bool) -> f64 {
         }
     }
     total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brdf::ParamValue;
+
+    #[test]
+    fn no_energy_claim_for_a_coating_less_dense_than_outside() {
+        assert!(INFO.with_defaults().unwrap().claims_energy_conservation());
+        let thin = INFO.instantiate(vec![("int_ior".into(), ParamValue::Float(0.001))]).unwrap();
+        assert!(!thin.claims_energy_conservation());
+    }
 }

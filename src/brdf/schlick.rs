@@ -107,16 +107,18 @@ pub const INFO: ModelInfo = ModelInfo {
             "r",
             0.2,
             "1",
-            (1e-4, 1.0),
+            (0.0, f64::INFINITY),
             "r, roughness: 0 mirror, 1 every facet orientation equally likely",
-        ),
+        )
+        .positive_up_to(1.0),
         ParamSpec::float(
             "p",
             1.0,
             "1",
-            (1e-4, 1.0),
+            (0.0, f64::INFINITY),
             "p, isotropy: 1 isotropic, → 0 highlight stretched across the tangent",
-        ),
+        )
+        .positive_up_to(1.0),
     ],
     build,
 };

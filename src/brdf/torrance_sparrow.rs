@@ -39,8 +39,21 @@ pub const INFO: ModelInfo = ModelInfo {
     summary: "V-groove mirror facets with a Gaussian distribution of facet angles exp(-c^2 alpha^2), Fresnel, \
               V-groove masking; facet distribution normalised",
     params: &[
-        ParamSpec::float("c", 0.05, "deg^-1", (1e-3, 10.0), "c, width of P(α) = b exp(−c²α²), α in degrees"),
-        ParamSpec::spectrum("eta", 1.5, (0.01, 100.0), "η, relative index of refraction of the facets"),
+        ParamSpec::float(
+            "c",
+            0.05,
+            "deg^-1",
+            (0.0, f64::INFINITY),
+            "c, width of P(α) = b exp(−c²α²), α in degrees",
+        )
+        .positive(),
+        ParamSpec::spectrum(
+            "eta",
+            1.5,
+            (0.0, f64::INFINITY),
+            "η, relative index of refraction of the facets",
+        )
+        .positive(),
         ParamSpec::float("ks", 1.0, "1", (0.0, 1.0), "k_s, scale of the specular component"),
         ParamSpec::spectrum("rd", 0.0, (0.0, 1.0), "rd, albedo of the Lambertian component: rd/π"),
     ],

@@ -78,16 +78,18 @@ pub const INFO: ModelInfo = ModelInfo {
             "alpha_x",
             0.1,
             "1",
-            (1e-6, 1.0),
+            (0.0, f64::INFINITY),
             "α_x, RMS surface slope along the tangent (φ = 0)",
-        ),
+        )
+        .positive(),
         ParamSpec::float(
             "alpha_y",
             0.3,
             "1",
-            (1e-6, 1.0),
+            (0.0, f64::INFINITY),
             "α_y, RMS surface slope along the bitangent (φ = 90°)",
-        ),
+        )
+        .positive(),
         ParamSpec::choice(
             "variant",
             VARIANTS,
@@ -162,7 +164,7 @@ impl Ward {
                 h.length_squared() / (PI * ax * ay * hz2 * hz2)
             }
         };
-        (norm * e).min(MAX_LOBE)
+        super::guard::at_most(norm * e, MAX_LOBE)
     }
 }
 

@@ -292,6 +292,7 @@ fn list(a: ListArgs) -> Result<(), Error> {
                 "default": p.default_text(),
                 "unit": p.unit,
                 "range": range(p).map(|(lo, hi)| json!([jnum(lo), jnum(hi)])),
+                "range_open_low": range(p).map(|_| p.open_low),
                 "doc": p.doc,
             })).collect::<Vec<_>>(),
         }));
@@ -304,7 +305,7 @@ fn list(a: ListArgs) -> Result<(), Error> {
             terms.join(", ")
         );
         for p in info.params {
-            let r = range(p).map(|(lo, hi)| format!(" [{lo}, {hi}]")).unwrap_or_default();
+            let r = range(p).map(|_| format!(" {}", p.range_text())).unwrap_or_default();
             let unit =
                 if p.unit.is_empty() || p.unit == "1" { String::new() } else { format!(" {}", p.unit) };
             text += &format!(

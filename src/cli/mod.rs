@@ -6,6 +6,7 @@ mod diff;
 mod fresnel;
 mod plan;
 mod render;
+mod stability;
 mod xyz;
 
 use clap::{Parser, Subcommand};
@@ -36,6 +37,8 @@ enum Command {
     Brdf(brdf::BrdfArgs),
     /// Exact conductor Fresnel reflectance (F, Rs, Rp) of a metal id or of n + ik, in f64.
     Fresnel(fresnel::FresnelArgs),
+    /// Sweep every model and the Fresnel functions over extreme inputs (table, CSV, HTML).
+    Stability(stability::StabilityArgs),
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
@@ -47,6 +50,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Xyz(a) => xyz::run(a),
         Command::Fresnel(a) => fresnel::run(a),
         Command::Brdf(a) => brdf::run(a),
+        Command::Stability(a) => stability::run(a),
     }
 }
 

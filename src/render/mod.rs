@@ -157,10 +157,40 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderOutput, Error
     stats.skipped.ambient = counters.skipped_ambient;
     stats.skipped.htsg_spike = counters.skipped_spikes;
     stats.shading = counters.shading;
-    if film.xyz.iter().any(|p| !p.is_finite()) {
-        return Err(Error::Internal("the render produced a non-finite pixel".into()));
-    }
+    check_range(&film, scene)?;
     Ok(RenderOutput { film, stats })
+}
+
+/// Largest |XYZ| component a pixel may have: f32's maximum over 8, the margin for the XYZ → RGB
+/// matrices of every output space (row sums ≤ 5.3), so that no written value overflows f32.
+pub const MAX_PIXEL: f64 = f32::MAX as f64 / 8.0;
+
+/// The overflow policy (docs/stability.md, conventions §4: no Inf or NaN is ever written):
+/// a render whose pixels leave the f32 range is refused as bad input (exit 2) with the largest
+/// value and the strongest light named, never written black or as Inf. A NaN in a render
+/// that did not overflow is a bug (an internal error).
+fn check_range(film: &Film, scene: &Scene) -> Result<(), Error> {
+    let (mut largest, mut nan) = (0.0f64, false);
+    for p in &film.xyz {
+        nan |= p.is_nan();
+        largest = largest.max(p.abs().max_element());
+    }
+    if !(largest > MAX_PIXEL) {
+        if nan {
+            return Err(Error::Internal("the render produced a non-finite pixel".into()));
+        }
+        return Ok(());
+    }
+    let strongest = scene.lights.iter().enumerate().max_by(|a, b| a.1.scale.total_cmp(&b.1.scale));
+    let light = strongest.map_or(String::new(), |(i, l)| {
+        format!("; the strongest is light {} at scale {:.3e}", i + 1, l.scale)
+    });
+    Err(Error::Input(
+        InputError::msg(format!(
+            "the image overflows 32-bit floats: a pixel reaches {largest:.3e} (the limit is {MAX_PIXEL:.3e}){light}"
+        ))
+        .with_hint("lower the lights' intensity; prism never writes Inf or clips silently"),
+    ))
 }
 
 /// Gaussian filter radius in pixels (Mitsuba: 4σ with σ = 0.5).

@@ -211,6 +211,11 @@ impl Light {
                 phi * y / (4.0 * std::f64::consts::PI * integral)
             }
         };
+        if !scale.is_finite() {
+            return Err(InputError::msg(format!(
+                "light strength {value:e} overflows with this spectrum (its scale is {scale:e}); lower it"
+            )));
+        }
         let kind = match kind {
             LightKind::Directional { direction } => {
                 LightKind::Directional { direction: direction.normalize() }
@@ -255,6 +260,12 @@ impl Light {
             LightKind::Point { position } => {
                 let v = position - p;
                 let d = v.length();
+                if !(d > 0.0) {
+                    // the light sits on the shading point (within the f64 resolution of the
+                    // positions): no direction, and its 1/d² has no value; it contributes 0
+                    crate::brdf::guard::fired();
+                    return LightSample { wi: DVec3::Z, distance: 0.0, value: 0.0, p_light: Some(position) };
+                }
                 LightSample {
                     wi: v / d,
                     distance: d,
@@ -321,6 +332,23 @@ mod tests {
         assert_eq!(q.factor(5.0), 1.0);
         assert!(Attenuation::quadratic(0.0, 0.0, 0.0, false).is_err());
         assert!(Attenuation::quadratic(-1.0, 0.0, 1.0, false).is_err());
+    }
+
+    #[test]
+    fn a_light_on_the_shading_point_gives_nothing_not_nan() {
+        let e = Spectrum::Constant(1.0);
+        let p = DVec3::new(1e9, -1e9, 5e8);
+        // 1e-9 m away is below the f64 resolution of coordinates near 1e9: the same point
+        let at = LightKind::Point { position: p + DVec3::new(0.0, 0.0, 1e-9) };
+        let l = Light::new(at, "e", &e, LightUnit::IntensityScale(1.0), Attenuation::InverseSquare).unwrap();
+        let s = l.sample(p);
+        assert!(s.wi.is_finite() && s.value == 0.0, "{s:?}");
+        // an overflowing strength is refused, not carried as an infinite scale
+        let pl = LightKind::Point { position: DVec3::ZERO };
+        let bright = Spectrum::Constant(100.0);
+        let err =
+            Light::new(pl, "e", &bright, LightUnit::IntensityScale(1e308), Attenuation::None).unwrap_err();
+        assert!(err.to_string().contains("overflows"), "{err}");
     }
 
     #[test]

@@ -56,8 +56,16 @@ pub const INFO: ModelInfo = ModelInfo {
     summary: "physical optics (Kirchhoff): specular delta |F|^2 e^-g S, directional diffuse |F|^2 G S D/(pi cos cos) \
               with the wavelength-dependent series D, uniform diffuse a/pi",
     params: &[
-        ParamSpec::float("sigma0_um", 0.18, "µm", (0.0, 5.0), "σ0, rms surface height"),
-        ParamSpec::float("tau_um", 3.0, "µm", (0.01, 100.0), "τ, autocorrelation length of the surface"),
+        ParamSpec::float("sigma0_um", 0.18, "µm", (0.0, f64::INFINITY), "σ0, rms surface height")
+            .non_negative(),
+        ParamSpec::float(
+            "tau_um",
+            3.0,
+            "µm",
+            (0.0, f64::INFINITY),
+            "τ, autocorrelation length of the surface",
+        )
+        .positive(),
         ParamSpec::spectrum("diffuse_albedo", 0.0, (0.0, 1.0), "a(λ), uniform diffuse albedo: ρ_ud = a/π"),
         ParamSpec::choice(
             "fresnel",
@@ -72,9 +80,21 @@ pub const INFO: ModelInfo = ModelInfo {
             MetalUse { when: Some(("fresnel", "conductor")), unless_given: Some("k") },
             "conductor n(λ) + ik(λ) by metal id (Al, Cu, Ni, Au, ...) or file",
         ),
-        ParamSpec::spectrum("eta", 1.5, (0.01, 100.0), "n(λ): the dielectric's η, or a conductor's n with k"),
-        ParamSpec::spectrum("k", 0.0, (0.0, 1000.0), "k(λ), extinction coefficient: conductor η = eta + ik")
-            .optional(),
+        ParamSpec::spectrum(
+            "eta",
+            1.5,
+            (0.0, f64::INFINITY),
+            "n(λ): the dielectric's η, or a conductor's n with k",
+        )
+        .positive(),
+        ParamSpec::spectrum(
+            "k",
+            0.0,
+            (0.0, f64::INFINITY),
+            "k(λ), extinction coefficient: conductor η = eta + ik",
+        )
+        .non_negative()
+        .optional(),
     ],
     build,
 };
@@ -245,7 +265,7 @@ impl Htsg {
             return (0.0, terms);
         }
         let v = (ln_d + pre.ln()).exp();
-        (if v.is_finite() { v } else { 0.0 }, terms)
+        (crate::brdf::guard::finite_or(v, 0.0), terms)
     }
 
     /// The specular lobe's reflectance as a spectral function of cosθ_i.

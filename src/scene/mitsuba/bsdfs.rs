@@ -111,9 +111,11 @@ pub fn material(
             ];
             let d = o.choice("distribution", &["beckmann", "ggx"], "beckmann")?;
             g.push(("distribution".into(), ParamValue::Text(d.into())));
-            let alpha = spectra::read_scalar(&mut o, "alpha")?;
-            let au = spectra::read_scalar(&mut o, "alpha_u")?;
-            let av = spectra::read_scalar(&mut o, "alpha_v")?;
+            let what = Obj::new(doc, idx).what();
+            let mut floor = |key: &str, a: Option<f64>| a.map(|a| mitsuba_alpha(a, &what, key, notes));
+            let alpha = floor("alpha", spectra::read_scalar(&mut o, "alpha")?);
+            let au = floor("alpha_u", spectra::read_scalar(&mut o, "alpha_u")?);
+            let av = floor("alpha_v", spectra::read_scalar(&mut o, "alpha_v")?);
             match (alpha, au, av) {
                 (a, None, None) => g.push(("alpha".into(), ParamValue::Float(a.unwrap_or(0.1)))),
                 (None, Some(u), Some(v)) => {
@@ -150,6 +152,7 @@ pub fn material(
                 let d = o.choice("distribution", &["beckmann", "ggx"], "beckmann")?;
                 g.push(("distribution".to_string(), ParamValue::Text(d.into())));
                 if let Some(a) = spectra::read_scalar(&mut o, "alpha")? {
+                    let a = mitsuba_alpha(a, &Obj::new(doc, idx).what(), "alpha", notes);
                     g.push(("alpha".into(), ParamValue::Float(a)));
                 }
                 for aniso in ["alpha_u", "alpha_v"] {
@@ -259,4 +262,19 @@ fn conductor_ior(o: &mut Obj, tables: &mut Vec<String>) -> Result<Arc<ComplexIor
         return Err(o.err("`eta` and `k` must be ≥ 0 over 360–830 nm"));
     }
     Ok(Arc::new(ComplexIor { id: "eta+ik".into(), n, k: kk }))
+}
+
+/// Mitsuba 3 holds every microfacet roughness at ≥ 10⁻⁴ (`MicrofacetDistribution::configure`,
+/// `include/mitsuba/render/microfacet.h`); prism's models take any α > 0, so the reader applies
+/// Mitsuba's floor itself, with a note, to render what Mitsuba renders.
+pub const MITSUBA_ALPHA_MIN: f64 = 1e-4;
+
+fn mitsuba_alpha(a: f64, what: &str, key: &str, notes: &mut Notes) -> f64 {
+    if a.is_finite() && a < MITSUBA_ALPHA_MIN {
+        notes.push(format!(
+            "{what}: `{key}` = {a} is below Mitsuba's roughness floor; using {MITSUBA_ALPHA_MIN} as Mitsuba does"
+        ));
+        return MITSUBA_ALPHA_MIN;
+    }
+    a
 }
