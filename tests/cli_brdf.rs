@@ -82,7 +82,10 @@ fn list_names_every_model_with_its_claims() {
     assert_eq!(alpha["range_open_low"], false);
     let ct = json(&["brdf", "list", "--model", "cook-torrance", "--json"]);
     let a = ct[0]["params"].as_array().unwrap().iter().find(|x| x["name"] == "alpha").unwrap().clone();
-    assert_eq!((a["range"].clone(), a["range_open_low"].clone()), (serde_json::json!([0.0, null]), true.into()));
+    assert_eq!(
+        (a["range"].clone(), a["range_open_low"].clone()),
+        (serde_json::json!([0.0, null]), true.into())
+    );
     assert_eq!(
         json(&["brdf", "list", "--model", "blinn-phong-normalized", "--json"])[0]["claims_energy_conservation"],
         true
