@@ -222,7 +222,19 @@ impl Hapke {
         }
         let (s, d) = ((wi + wo).length(), (wi - wo).length());
         // B₀ h |s| / (h |s| + |d|): 0 at g = π (|s| = 0), B₀ at g = 0
-        self.b0 * self.h * s / (self.h * s + d)
+        let b = self.b0 * self.h * s / (self.h * s + d);
+        if b.is_finite() {
+            return b;
+        }
+        // h beyond f32 (h = 1e300 is ∞ here): ∞/∞; the limit B₀/(1 + tan(g/2)/h)
+        super::guard::fired();
+        if !(s > 0.0) {
+            0.0
+        } else if d == 0.0 {
+            self.b0
+        } else {
+            self.b0 / (1.0 + (d / s) / self.h)
+        }
     }
 
     /// `1/(4π (μ₀ + μ))`.
@@ -307,6 +319,18 @@ mod tests {
             set.iter().map(|(k, x)| (k.to_string(), ParamValue::Float(*x))).collect();
         v.extend(text.iter().map(|(k, t)| (k.to_string(), ParamValue::Text(t.to_string()))));
         INFO.instantiate(v).unwrap()
+    }
+
+    #[test]
+    fn surge_width_beyond_f32_takes_the_limit() {
+        // h = 1e300 is ∞ in f32: B₀ h s/(h s + d) was ∞/∞ = NaN; the limit is B₀
+        let wide = model(&[("h", 1e300), ("b0", 1.0)], &[]);
+        let finite = model(&[("h", 1e30), ("b0", 1.0)], &[]);
+        for (i, o, p) in [(30.0, 30.0, 180.0), (30.0, 40.0, 0.0), (0.0, 0.0, 0.0)] {
+            let (wi, wo) = (direction_deg(i, 0.0), direction_deg(o, p));
+            let (a, b) = (wide.eval_one(wi, wo, 550.0), finite.eval_one(wi, wo, 550.0));
+            assert!(a.is_finite() && (a - b).abs() <= 1e-6 * b, "{i} {o} {p}: {a} vs {b}");
+        }
     }
 
     #[test]

@@ -328,7 +328,8 @@ impl PoulinFournier {
 
     /// `max(0, r·ω_o)^α` for the normal n, r the mirror of ω_i about n.
     fn phong_pow(&self, n_dot_i: f64, n_dot_o: f64, i_dot_o: f64) -> f64 {
-        let rv = 2.0 * n_dot_i * n_dot_o - i_dot_o;
+        // r·ω_o ≤ 1; rounding can give 1 + 2·10⁻¹⁶, which α = 10³⁰ raised to ∞
+        let rv = (2.0 * n_dot_i * n_dot_o - i_dot_o).min(1.0);
         if rv <= 0.0 {
             return 0.0;
         }
@@ -453,6 +454,17 @@ mod tests {
             let p = 2.0 * PI * self.next();
             let st = (1.0 - ct * ct).sqrt();
             DVec3::new(st * p.cos(), st * p.sin(), ct)
+        }
+    }
+
+    #[test]
+    fn huge_exponents_stay_finite() {
+        // α = 1e30: a mirror cosine rounded to 1 + 2e-16 gave (r·ω_o)^α = ∞
+        let b = model(&[("height", 1.0), ("spacing", 10.0), ("alpha", 1e30), ("axis_deg", 90.0)]);
+        let wo = Vec3::new((1.0f64 - 0.81).sqrt() as f32, 0.0, 0.9);
+        for wi in [Vec3::Z, direction_deg(30.0, 180.0), direction_deg(60.0, 90.0)] {
+            let v = b.eval_one(wi, wo, 550.0);
+            assert!(v.is_finite() && v >= 0.0, "{wi:?}: {v}");
         }
     }
 

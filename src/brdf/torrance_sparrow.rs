@@ -75,6 +75,10 @@ pub struct TorranceSparrow {
     terms: Vec<Term>,
 }
 
+/// Largest width parameter c [deg⁻¹] the model uses: a lobe of 1/c = 10⁻⁷ degrees is already
+/// narrower than the f32 resolution of directions.
+pub const C_MAX: f64 = 1e7;
+
 /// `1 / (2π ∫₀^{π/2} exp(−c² α_deg²) cosα sinα dα)`.
 pub fn normalisation(c: f64) -> f64 {
     let deg = 180.0 / PI;
@@ -100,6 +104,9 @@ impl TorranceSparrow {
         if rd.as_constant() != Some(0.0) {
             terms.push(Term::spectrum("diffuse", rd.clone()));
         }
+        // a facet distribution narrower than an f32 direction resolves (1/c < 3·10⁻⁶ degrees)
+        // is held there: its normalisation ∝ c² would overflow f64 at c = 1e300
+        let c = c.min(C_MAX);
         TorranceSparrow { c, b: normalisation(c), eta, ks, rd, terms }
     }
 
@@ -112,7 +119,9 @@ impl TorranceSparrow {
         let alpha_deg = h.z.clamp(-1.0, 1.0).acos().to_degrees();
         let p = self.b * (-(self.c * alpha_deg).powi(2)).exp();
         let g = v_cavity(l, v, h);
-        Some((self.ks * g * p / (4.0 * l.z * v.z), v.dot(h).clamp(0.0, 1.0)))
+        let value =
+            super::guard::at_most(self.ks * g * p / (4.0 * l.z * v.z), super::cook_torrance::MAX_LOBE);
+        Some((value, v.dot(h).clamp(0.0, 1.0)))
     }
 }
 
@@ -150,6 +159,17 @@ impl Brdf for TorranceSparrow {
 mod tests {
     use super::*;
     use crate::brdf::direction_deg;
+
+    #[test]
+    fn an_extremely_narrow_distribution_stays_finite() {
+        // c = 1e300 made the normalisation ∝ c² infinite: f = ∞ at the mirror direction
+        let ts = TorranceSparrow::new(1e300, Spectrum::Constant(1.5), 1.0, Spectrum::Constant(0.0));
+        let b: &dyn Brdf = &ts;
+        for (i, o) in [(30.0, 30.0), (30.0, 31.0), (89.9, 89.9)] {
+            let v = b.eval_one(direction_deg(i, 0.0), direction_deg(o, 180.0), 550.0);
+            assert!(v.is_finite() && v >= 0.0, "{i} {o}: {v}");
+        }
+    }
 
     #[test]
     fn facet_distribution_is_normalised_and_narrow_limit_is_gaussian() {

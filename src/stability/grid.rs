@@ -18,10 +18,10 @@ pub const PHI: [f64; 5] =
 /// Wavelengths [nm]: at and beyond the ends of the tables.
 pub const LAMBDA: [f32; 6] = [200.0, 360.0, 555.0, 830.0, 1000.0, 2500.0];
 
-/// Roughness α (microfacet, Ward): 10⁻⁶ … 10.
-pub const ALPHA: &[f64] = &[1e-6, 1e-4, 1e-2, 0.1, 0.5, 1.0, 4.0, 10.0];
-/// Phong-type exponents: 0 … 10⁷.
-pub const EXPONENT: &[f64] = &[0.0, 1.0, 10.0, 1e3, 1e5, 1e7];
+/// Roughness α (microfacet, Ward): 10⁻⁶ … 10, and 10³⁰ (the domain has no upper end).
+pub const ALPHA: &[f64] = &[1e-6, 1e-4, 1e-2, 0.1, 0.5, 1.0, 4.0, 10.0, 1e30];
+/// Phong-type exponents: 0 … 10⁷, and 10³⁰.
+pub const EXPONENT: &[f64] = &[0.0, 1.0, 10.0, 1e3, 1e5, 1e7, 1e30];
 /// Real part n of an index of refraction: 10⁻³ … 100.
 pub const ETA: &[f64] = &[1e-3, 0.1, 0.9, 1.5, 10.0, 100.0];
 /// Extinction coefficient k: 0 … 1000.
@@ -189,7 +189,7 @@ pub fn model_rows() -> Vec<ModelRow> {
         r("blinn-phong", "blinn-phong").num("alpha", EXPONENT).num("ks", &[0.0, 0.5, 1e3]),
         r("blinn-phong-normalized", "blinn-phong-normalized").num("alpha", EXPONENT).num("ks", UNIT),
         r("torrance-sparrow", "torrance-sparrow")
-            .num("c", &[1e-6, 1e-3, 0.05, 1.0, 10.0, 1e3])
+            .num("c", &[1e-6, 1e-3, 0.05, 1.0, 10.0, 1e3, 1e300])
             .num("eta", ETA),
         r("blinn", "blinn")
             .num("c3", &[1e-6, 1e-4, 0.3, 1.0])
@@ -263,7 +263,7 @@ pub fn model_rows() -> Vec<ModelRow> {
         r("lommel-seeliger", "lommel-seeliger").num("albedo", UNIT),
         r("hapke", "hapke")
             .num("albedo", UNIT)
-            .num("h", &[1e-6, 1e-4, 0.06, 10.0, 1e3])
+            .num("h", &[1e-300, 1e-6, 1e-4, 0.06, 10.0, 1e3, 1e300])
             .num("b0", &[0.0, 1.0, 10.0])
             .text("h_function", &["hapke2002", "hapke1981"])
             .num("xi", &[-0.99, 0.0, 0.99]),
@@ -273,14 +273,14 @@ pub fn model_rows() -> Vec<ModelRow> {
             .num("alpha", EXPONENT)
             .num("axis_deg", &[0.0, 45.0, 90.0]),
         r("ward", "ward")
-            .num("alpha_x", &[1e-6, 1e-4, 0.01, 0.1, 1.0, 10.0])
-            .num("alpha_y", &[1e-6, 1e-4, 0.01, 0.1, 1.0, 10.0])
+            .num("alpha_x", &[1e-6, 1e-4, 0.01, 0.1, 1.0, 10.0, 1e30])
+            .num("alpha_y", &[1e-6, 1e-4, 0.01, 0.1, 1.0, 10.0, 1e30])
             .text("variant", &["ward1992", "dur2006", "gmd2010"]),
         r("oren-nayar", "oren-nayar")
             .num("albedo", UNIT)
             .num("sigma_deg", &[0.0, 1e-6, 20.0, 89.999, 90.0])
             .text("variant", &["qualitative", "full"]),
-        r("minnaert", "minnaert").num("k", &[0.0, 1e-6, 0.5, 1.0, 10.0, 100.0, 1e4]),
+        r("minnaert", "minnaert").num("k", &[0.0, 1e-6, 0.5, 1.0, 10.0, 100.0, 1e4, 1e300]),
     ]
 }
 

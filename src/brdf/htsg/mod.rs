@@ -56,8 +56,13 @@ pub const INFO: ModelInfo = ModelInfo {
     summary: "physical optics (Kirchhoff): specular delta |F|^2 e^-g S, directional diffuse |F|^2 G S D/(pi cos cos) \
               with the wavelength-dependent series D, uniform diffuse a/pi",
     params: &[
-        ParamSpec::float("sigma0_um", 0.18, "µm", (0.0, f64::INFINITY), "σ0, rms surface height")
-            .non_negative(),
+        ParamSpec::float(
+            "sigma0_um",
+            0.18,
+            "µm",
+            (0.0, 100.0),
+            "σ0, rms surface height (≤ 100 µm: beyond, the series needs g > 10⁷ terms; geometric optics holds there)",
+        ),
         ParamSpec::float(
             "tau_um",
             3.0,
