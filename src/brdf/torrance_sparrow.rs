@@ -169,6 +169,8 @@ mod tests {
             let v = b.eval_one(direction_deg(i, 0.0), direction_deg(o, 180.0), 550.0);
             assert!(v.is_finite() && v >= 0.0, "{i} {o}: {v}");
         }
+        // half a degree off the mirror the lobe (1e-7° wide) is exactly 0, not ∞·0 saturated
+        assert_eq!(b.eval_one(direction_deg(30.0, 0.0), direction_deg(31.0, 180.0), 550.0), 0.0);
     }
 
     #[test]
