@@ -125,10 +125,10 @@ pub const INFO: ModelInfo = ModelInfo {
             "alpha",
             20.0,
             "1",
-            (0.0, f64::INFINITY),
-            "α, Phong exponent of the cylinders' own highlight",
-        )
-        .non_negative(),
+            (0.0, 1e7),
+            "α, Phong exponent of the cylinders' own highlight (≤ 1e7: a narrower highlight, ~α^-½ rad, is below \
+             the arc quadrature's f64 resolution)",
+        ),
     ],
     build,
 };
@@ -459,8 +459,11 @@ mod tests {
 
     #[test]
     fn huge_exponents_stay_finite() {
-        // α = 1e30: a mirror cosine rounded to 1 + 2e-16 gave (r·ω_o)^α = ∞
-        let b = model(&[("height", 1.0), ("spacing", 10.0), ("alpha", 1e30), ("axis_deg", 90.0)]);
+        // α = 1e30 (beyond the parameter's range, as the function is): a mirror cosine rounded
+        // to 1 + 2e-16 gave (r·ω_o)^α = ∞
+        let (s, k) = (Spectrum::Constant(0.5), Spectrum::Constant(0.3));
+        let pf = PoulinFournier::new(1.0, 10.0, std::f64::consts::FRAC_PI_2, s, k, 1e30);
+        let b: &dyn Brdf = &pf;
         let wo = Vec3::new((1.0f64 - 0.81).sqrt() as f32, 0.0, 0.9);
         for wi in [Vec3::Z, direction_deg(30.0, 180.0), direction_deg(60.0, 90.0)] {
             let v = b.eval_one(wi, wo, 550.0);

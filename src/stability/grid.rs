@@ -270,7 +270,8 @@ pub fn model_rows() -> Vec<ModelRow> {
         r("poulin-fournier", "poulin-fournier")
             .num("height", &[1e-3, 0.5, 1.0])
             .num("spacing", &[2.0, 10.0, 1e3, 1e6])
-            .num("alpha", EXPONENT)
+            // α ≤ 1e7 (the model's range: its arc quadrature resolves highlights that wide)
+            .num("alpha", &EXPONENT[..EXPONENT.len() - 1])
             .num("axis_deg", &[0.0, 45.0, 90.0]),
         r("ward", "ward")
             .num("alpha_x", &[1e-6, 1e-4, 0.01, 0.1, 1.0, 10.0, 1e30])
