@@ -233,7 +233,7 @@ fn cli_lists_and_evaluates_the_three_models() {
 #[test]
 fn bad_parameters_exit_2_with_one_line() {
     for (args, needle) in [
-        (vec!["--model", "ashikhmin-shirley", "--set", "nu=-1"], "outside [0, 10000000]"),
+        (vec!["--model", "ashikhmin-shirley", "--set", "nu=-1"], "outside [0, ∞)"),
         (
             vec![
                 "--model",
