@@ -109,9 +109,10 @@ pub const INFO: ModelInfo = ModelInfo {
             "spacing",
             2.0,
             "r",
-            (1e-3, 1e3),
+            (0.0, f64::INFINITY),
             "d, distance between cylinder axes, in radii (≥ the chord 2√(2h − h²))",
-        ),
+        )
+        .positive(),
         ParamSpec::float(
             "axis_deg",
             0.0,
@@ -121,7 +122,14 @@ pub const INFO: ModelInfo = ModelInfo {
         ),
         ParamSpec::spectrum("albedo", 0.5, (0.0, 1.0), "ρ_d, diffuse albedo of the cylinders and floor"),
         ParamSpec::spectrum("ks", 0.3, (0.0, 1.0), "k_s, specular coefficient of the normalised Phong lobe"),
-        ParamSpec::float("alpha", 20.0, "1", (0.0, 1e4), "α, Phong exponent of the cylinders' own highlight"),
+        ParamSpec::float(
+            "alpha",
+            20.0,
+            "1",
+            (0.0, 1e7),
+            "α, Phong exponent of the cylinders' own highlight (≤ 1e7: a narrower highlight, ~α^-½ rad, is below \
+             the arc quadrature's f64 resolution)",
+        ),
     ],
     build,
 };
@@ -322,7 +330,8 @@ impl PoulinFournier {
 
     /// `max(0, r·ω_o)^α` for the normal n, r the mirror of ω_i about n.
     fn phong_pow(&self, n_dot_i: f64, n_dot_o: f64, i_dot_o: f64) -> f64 {
-        let rv = 2.0 * n_dot_i * n_dot_o - i_dot_o;
+        // r·ω_o ≤ 1; rounding can give 1 + 2·10⁻¹⁶, which α = 10³⁰ raised to ∞
+        let rv = (2.0 * n_dot_i * n_dot_o - i_dot_o).min(1.0);
         if rv <= 0.0 {
             return 0.0;
         }
@@ -447,6 +456,20 @@ mod tests {
             let p = 2.0 * PI * self.next();
             let st = (1.0 - ct * ct).sqrt();
             DVec3::new(st * p.cos(), st * p.sin(), ct)
+        }
+    }
+
+    #[test]
+    fn huge_exponents_stay_finite() {
+        // α = 1e30 (beyond the parameter's range, as the function is): a mirror cosine rounded
+        // to 1 + 2e-16 gave (r·ω_o)^α = ∞
+        let (s, k) = (Spectrum::Constant(0.5), Spectrum::Constant(0.3));
+        let pf = PoulinFournier::new(1.0, 10.0, std::f64::consts::FRAC_PI_2, s, k, 1e30);
+        let b: &dyn Brdf = &pf;
+        let wo = Vec3::new((1.0f64 - 0.81).sqrt() as f32, 0.0, 0.9);
+        for wi in [Vec3::Z, direction_deg(30.0, 180.0), direction_deg(60.0, 90.0)] {
+            let v = b.eval_one(wi, wo, 550.0);
+            assert!(v.is_finite() && v >= 0.0, "{wi:?}: {v}");
         }
     }
 

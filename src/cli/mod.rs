@@ -15,6 +15,7 @@ mod progress;
 mod render;
 mod report;
 mod scene_input;
+mod stability;
 mod wavelengths;
 mod xyz;
 
@@ -59,6 +60,8 @@ enum Command {
     Completions(completions::CompletionsArgs),
     /// Print the man page (or write one per subcommand with --out DIR).
     Man(completions::ManArgs),
+    /// Sweep every model and the Fresnel functions over extreme inputs (table, CSV, HTML).
+    Stability(stability::StabilityArgs),
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
@@ -76,6 +79,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Metals(a) => metals::run(a),
         Command::Completions(a) => completions::completions(a),
         Command::Man(a) => completions::man(a),
+        Command::Stability(a) => stability::run(a),
     }
 }
 
