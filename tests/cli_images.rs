@@ -1,4 +1,4 @@
-//! The image tools: `prism diff` (exit 1 past `--threshold`, `--error-image`, EXR
+//! The image tools: `prism diff` (exit 3 past `--threshold`, `--error-image`, EXR
 //! chromaticities), `prism info` and `prism convert`.
 
 use std::path::{Path, PathBuf};
@@ -70,7 +70,7 @@ fn diff_json(a: &Path, b: &Path) -> serde_json::Value {
 }
 
 #[test]
-fn diff_exits_1_past_the_threshold_and_0_within_it() {
+fn diff_exits_3_past_the_threshold_and_0_within_it() {
     let d = tmpdir("threshold");
     let (a, b) = (d.join("a.exr"), d.join("b.exr"));
     write(&image(8, 4, [0.5, 0.5, 0.5], [0.5, 0.5, 0.5]), &a);
@@ -84,10 +84,10 @@ fn diff_exits_1_past_the_threshold_and_0_within_it() {
     let run = |args: &[&str]| prism().arg("diff").arg(&a).arg(&b).args(args).output().unwrap();
     for (args, code) in [
         (vec!["--threshold".to_string(), format!("{}", mean * 1.01)], 0),
-        (vec!["--threshold".to_string(), format!("{}", mean * 0.99)], 1),
+        (vec!["--threshold".to_string(), format!("{}", mean * 0.99)], 3),
         (vec!["--threshold".into(), format!("{}", rmse * 1.01), "--metric".into(), "rmse".into()], 0),
-        (vec!["--threshold".into(), format!("{}", rmse * 0.99), "--metric".into(), "rmse".into()], 1),
-        (vec!["--threshold".into(), "0".into(), "--metric".into(), "max".into()], 1),
+        (vec!["--threshold".into(), format!("{}", rmse * 0.99), "--metric".into(), "rmse".into()], 3),
+        (vec!["--threshold".into(), "0".into(), "--metric".into(), "max".into()], 3),
     ] {
         let refs: Vec<&str> = args.iter().map(String::as_str).collect();
         let o = run(&refs);
@@ -96,7 +96,7 @@ fn diff_exits_1_past_the_threshold_and_0_within_it() {
             String::from_utf8_lossy(&o.stdout).contains("ΔE00 lit mean"),
             "the report is printed either way"
         );
-        if code == 1 {
+        if code == 3 {
             assert!(err(&o).starts_with("images differ: "), "{}", err(&o));
         }
     }

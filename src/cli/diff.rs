@@ -1,6 +1,6 @@
 //! `prism diff REFERENCE TEST [--json] [--threshold T [--metric M]] [--error-image FILE]`: the
 //! error of TEST against REFERENCE (linear sRGB → XYZ → CIELAB (D65, Y_w = 1) → CIEDE2000 over
-//! lit pixels, RMSE, rel. RMSE; docs/conventions.md). With `--threshold`, exit 1 when the chosen
+//! lit pixels, RMSE, rel. RMSE; docs/conventions.md). With `--threshold`, exit 3 when the chosen
 //! metric exceeds it (like `diff` and pbrt's `imgtool diff`), 0 otherwise. EXR inputs in other
 //! primaries are converted to linear sRGB by their `chromaticities` attribute first.
 
@@ -11,6 +11,9 @@ use clap::{Args, ValueEnum};
 use prism::colour::image::{DeltaEStats, RgbImageView, image_delta_e, pixel_delta_e};
 use prism::error::{Error, InputError};
 use prism::output::read::read_linear;
+
+/// The exit status of `prism diff --threshold` when the images differ beyond the threshold.
+pub const DIFFER_EXIT: i32 = 3;
 
 /// Which number `--threshold` bounds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -48,7 +51,7 @@ pub struct DiffArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Exit with status 1 when --metric exceeds this value (0 when within it).
+    /// Exit with status 3 when --metric exceeds this value (0 when within it; 1 stays an internal failure, 2 bad input).
     #[arg(long, allow_hyphen_values = true)]
     pub threshold: Option<f64>,
     /// The number --threshold bounds.
@@ -113,8 +116,10 @@ pub fn run(a: DiffArgs) -> Result<(), Error> {
         if v > limit {
             let name = a.metric.to_possible_value().map(|p| p.get_name().to_string()).unwrap_or_default();
             eprintln!("images differ: {name} {v:.6} > threshold {limit}");
-            // exit status 1 means "differ", as diff(1) and `imgtool diff` use it
-            std::process::exit(1);
+            // Exit 3 means "differ": diff(1) and `imgtool diff` use 1, but prism's exit codes
+            // (docs/conventions.md) reserve 1 for an internal failure and 2 for bad input, and a
+            // script must be able to tell a regression from a crash.
+            std::process::exit(DIFFER_EXIT);
         }
     }
     Ok(())
