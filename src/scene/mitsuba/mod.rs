@@ -18,6 +18,7 @@
 
 pub mod bsdfs;
 pub mod build;
+pub mod doc;
 pub mod emitters;
 pub mod props;
 pub mod shapes;
