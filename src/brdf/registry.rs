@@ -400,7 +400,12 @@ fn check(info: &ModelInfo, spec: &ParamSpec, v: ParamValue) -> Result<ParamValue
                 return Err(InputError::msg(format!("{} is not finite at every wavelength", where_())));
             }
             if !spec.in_range(mn) || !spec.in_range(mx) {
-                return Err(range_err(format!("between {mn} and {mx} over 360–830 nm")));
+                let what = if mn == mx {
+                    format!("{mn} at every wavelength")
+                } else {
+                    format!("between {mn} and {mx} over 360–830 nm")
+                };
+                return Err(range_err(what));
             }
             Ok(ParamValue::Spectrum(s))
         }
