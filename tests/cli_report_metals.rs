@@ -174,4 +174,17 @@ fn bad_arguments_exit_2_with_one_line() {
         assert!(err.starts_with("error: ") && err.contains(needle), "{args:?}: {err}");
     }
     assert!(!d.join("index.html").exists());
+    // the output folder is checked before any cell renders: a file in its place, a path through
+    // a file
+    std::fs::create_dir_all(&d).unwrap();
+    let file = d.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    for (out, needle) in [(file.clone(), "is not a folder"), (file.join("sub"), "is a file, not a folder")] {
+        let o = prism().args(["report", "metals", "-o"]).arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{}: {err}", out.display());
+        assert!(err.starts_with("error: --output") && err.contains(needle), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "x", "the file in the way is untouched");
+    }
 }

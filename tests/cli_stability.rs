@@ -102,4 +102,12 @@ fn bad_arguments_exit_2() {
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         assert!(String::from_utf8_lossy(&o.stderr).starts_with("error:"), "{args:?}");
     }
+    // -o a file: refused before the sweep, naming the flag
+    let file = std::env::temp_dir().join(format!("prism-stability-file-{}", std::process::id()));
+    std::fs::write(&file, "x").unwrap();
+    let o = prism().args(["stability", "--points", "1000", "-o"]).arg(&file).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    let _ = std::fs::remove_file(&file);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.starts_with("error: --output") && err.contains("is not a folder"), "{err}");
 }

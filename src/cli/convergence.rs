@@ -69,12 +69,7 @@ fn check(a: &ConvergenceArgs) -> Result<Vec<Sweep>, Error> {
     if a.threads == Some(0) {
         return Err(bad("--threads", "--threads must be at least 1".into()));
     }
-    if a.output.exists() && !a.output.is_dir() {
-        return Err(bad("--output", format!("`{}` exists and is not a directory", a.output.display())));
-    }
-    // the folder (or, when it is still to be created, its parent) must accept files
-    let dir = if a.output.is_dir() { a.output.clone() } else { prism::output::paths::parent_dir(&a.output) };
-    prism::output::paths::check_dir("--output", &a.output, &dir)?;
+    prism::output::paths::check_output_dir("--output", &a.output)?;
     let sweeps = a
         .modes
         .split(',')

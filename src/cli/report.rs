@@ -84,9 +84,7 @@ fn options(a: &MetalsArgs) -> Result<Options, Error> {
     if a.threads == Some(0) {
         return Err(bad("--threads", "--threads must be at least 1".into()));
     }
-    if a.output.exists() && !a.output.is_dir() {
-        return Err(bad("--output", format!("`{}` exists and is not a directory", a.output.display())));
-    }
+    prism::output::paths::check_output_dir("--output", &a.output)?;
     let metals: Vec<String> =
         a.metals.split(',').map(str::trim).filter(|m| !m.is_empty()).map(String::from).collect();
     let columns = Column::parse_list(&a.models).map_err(|e| Error::Input(e.in_file("--models")))?;

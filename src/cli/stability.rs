@@ -42,6 +42,7 @@ pub fn run(a: StabilityArgs) -> Result<(), Error> {
         return Err(Error::Input(InputError::msg("--threads must be at least 1").in_file("--threads")));
     }
     if let Some(dir) = &a.output {
+        prism::output::paths::check_output_dir("--output", dir)?;
         std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
     }
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {

@@ -41,6 +41,16 @@ pub fn check_dir(flag: &str, path: &Path, dir: &Path) -> Result<(), Error> {
     }
 }
 
+/// Check an output folder before any work: `path` is an existing folder or does not exist yet,
+/// and the folder (or, when it is still to be created, its parent) accepts files.
+pub fn check_output_dir(flag: &str, path: &Path) -> Result<(), Error> {
+    if path.exists() && !path.is_dir() {
+        return Err(bad(flag, format!("`{}` exists and is not a folder", path.display())));
+    }
+    let dir = if path.is_dir() { path.to_path_buf() } else { parent_dir(path) };
+    check_dir(flag, path, &dir)
+}
+
 /// The canonical form of a path that may not exist yet: its folder canonicalised, joined with
 /// its name.
 pub fn canonical(path: &Path) -> PathBuf {
