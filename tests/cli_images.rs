@@ -2,20 +2,17 @@
 //! chromaticities), `prism info` and `prism convert`.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use exr::prelude::*;
 use prism::output::LinearImage;
 
-fn prism() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::prism;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("prism-cli-images-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cli::scratch("cli-images", name)
 }
 
 fn err(o: &Output) -> String {

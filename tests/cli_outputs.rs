@@ -3,17 +3,14 @@
 //! scene-format documentation's own example rendering to a visible image.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn prism() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::prism;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("prism-cli-outputs-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cli::scratch("cli-outputs", name)
 }
 
 /// A Lambertian sphere lit by a 100 W (radiant) point light: very dark at EV 0.

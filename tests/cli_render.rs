@@ -2,17 +2,13 @@
 //! one line `error: FILE:LINE:COL: what (hint)`, never a panic or a partial output file).
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn prism() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::prism;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("prism-cli-render-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cli::scratch("cli-render", name)
 }
 
 const GOOD: &str = r#"

@@ -4,21 +4,18 @@
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use glam::DVec3;
 use prism::colour::image::LIT_Y;
 use prism::colour::pixel_delta_e;
 use prism::colour::srgb::linear_srgb_to_xyz;
 
-fn prism() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::prism;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("prism-cli-report-metals-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    cli::scratch_path("cli-report-metals", name)
 }
 
 /// Build the small report once per test binary run.

@@ -7,11 +7,11 @@ use std::process::Command;
 use prism::render::{self, RenderOptions};
 use prism::scene::{self, Scene};
 
+#[path = "common/cli.rs"]
+mod cli;
+
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("prism-extremes-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cli::scratch("extremes", name)
 }
 
 /// A 32×32 scene: camera, one point light, `materials` and `objects` (TOML fragments).
