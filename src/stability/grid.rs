@@ -12,10 +12,10 @@ use crate::brdf::ParamValue;
 
 /// cosθ of ω_i and of ω_o (10⁻³⁰: an f32 direction can be that close to the horizon).
 pub const COS: [f64; 9] = [1.0, 0.9, 0.5, 0.1, 1e-3, 1e-7, 1e-30, 0.0, -1e-7];
-/// Azimuth of ω_o [rad] (ω_i at φ = 0).
+/// Azimuth of ω_o (rad) (ω_i at φ = 0).
 pub const PHI: [f64; 5] =
     [0.0, 1e-6, std::f64::consts::FRAC_PI_2, std::f64::consts::PI - 1e-6, std::f64::consts::PI];
-/// Wavelengths [nm]: at and beyond the ends of the tables.
+/// Wavelengths (nm): at and beyond the ends of the tables.
 pub const LAMBDA: [f32; 6] = [200.0, 360.0, 555.0, 830.0, 1000.0, 2500.0];
 
 /// Roughness α (microfacet, Ward): 10⁻⁶ … 10, and 10³⁰ (the domain has no upper end).
@@ -36,7 +36,7 @@ pub struct Pair {
     pub cos_i: f64,
     /// cosθ_o.
     pub cos_o: f64,
-    /// φ_o − φ_i [rad].
+    /// φ_o − φ_i (rad).
     pub phi: f64,
 }
 

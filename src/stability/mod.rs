@@ -4,7 +4,7 @@
 //!
 //! * [`grid`]: the rows (one per model variant or function), their parameter axes, the
 //!   direction and wavelength sets, and the enumeration of parameter sets for a point budget;
-//! * [`reference`]: f64 formulas, written independently of the models, for the error column;
+//! * [`reference`](mod@reference): f64 formulas, written independently of the models, for the error column;
 //! * [`sweep`]: the driver (rayon over parameter sets) and the per-row statistics;
 //! * [`report`]: the table, `stability.csv` and `index.html`.
 
