@@ -7,33 +7,11 @@ use std::process::Output;
 
 #[path = "common/cli.rs"]
 mod cli;
-use cli::prism;
+use cli::{SPHERE_100W, prism};
 
 fn tmpdir(name: &str) -> PathBuf {
     cli::scratch("cli-outputs", name)
 }
-
-/// A Lambertian sphere lit by a 100 W (radiant) point light: very dark at EV 0.
-const DARK: &str = r#"
-[camera]
-position = [0, 0, 5]
-look_at = [0, 0, 0]
-resolution = [24, 16]
-
-[[lights]]
-type = "point"
-position = [2, 2, 3]
-power_w = 100
-
-[materials.m]
-model = "lambert"
-albedo = 0.5
-
-[[objects]]
-shape = "sphere"
-radius = 1
-material = "m"
-"#;
 
 fn render(scene: &Path, out: &Path, extra: &[&str]) -> Output {
     prism().arg("render").arg(scene).arg("-o").arg(out).arg("--quiet").args(extra).output().unwrap()
@@ -71,7 +49,7 @@ fn mean_luminance(png: &Path) -> f64 {
 #[test]
 fn png_carries_srgb_gama_and_chrm_before_the_image_data() {
     let d = tmpdir("chunks");
-    std::fs::write(d.join("s.toml"), DARK).unwrap();
+    std::fs::write(d.join("s.toml"), SPHERE_100W).unwrap();
     let o = render(&d.join("s.toml"), &d.join("o.png"), &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let chunks = png_chunks(&std::fs::read(d.join("o.png")).unwrap());
@@ -86,7 +64,7 @@ fn png_carries_srgb_gama_and_chrm_before_the_image_data() {
 #[test]
 fn exr_channels_are_not_perceptually_linear() {
     let d = tmpdir("plinear");
-    std::fs::write(d.join("s.toml"), DARK).unwrap();
+    std::fs::write(d.join("s.toml"), SPHERE_100W).unwrap();
     let exr = d.join("o.exr");
     let o = render(&d.join("s.toml"), &exr, &["--xyz", "--alpha"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -102,7 +80,7 @@ fn exr_channels_are_not_perceptually_linear() {
 fn exposure_is_png_only_and_checked() {
     let d = tmpdir("exposure");
     let s = d.join("s.toml");
-    std::fs::write(&s, DARK).unwrap();
+    std::fs::write(&s, SPHERE_100W).unwrap();
     for (out, args, want) in [
         ("o.exr", vec!["--exposure", "2"], "--exposure: --exposure and --auto-exposure apply to .png"),
         ("o.exr", vec!["--auto-exposure"], "apply to .png outputs"),
@@ -123,7 +101,7 @@ fn exposure_is_png_only_and_checked() {
 fn auto_exposure_brightens_a_dark_render_and_records_the_ev() {
     let d = tmpdir("auto");
     let s = d.join("s.toml");
-    std::fs::write(&s, DARK).unwrap();
+    std::fs::write(&s, SPHERE_100W).unwrap();
     let o = render(&s, &d.join("plain.png"), &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = prism()

@@ -5,32 +5,11 @@ use std::path::{Path, PathBuf};
 
 #[path = "common/cli.rs"]
 mod cli;
-use cli::prism;
+use cli::{SPHERE_100W, prism};
 
 fn tmpdir(name: &str) -> PathBuf {
     cli::scratch("cli-render", name)
 }
-
-const GOOD: &str = r#"
-[camera]
-position = [0, 0, 5]
-look_at = [0, 0, 0]
-resolution = [24, 16]
-
-[[lights]]
-type = "point"
-position = [2, 2, 3]
-power_w = 100
-
-[materials.m]
-model = "lambert"
-albedo = 0.5
-
-[[objects]]
-shape = "sphere"
-radius = 1
-material = "m"
-"#;
 
 fn run_scene(dir: &Path, text: &str, extra: &[&str]) -> (i32, String, PathBuf) {
     let scene = dir.join("s.toml");
@@ -44,7 +23,7 @@ fn run_scene(dir: &Path, text: &str, extra: &[&str]) -> (i32, String, PathBuf) {
 #[test]
 fn renders_png_and_exr_with_stats() {
     let d = tmpdir("good");
-    let (code, err, png) = run_scene(&d, GOOD, &["--stats", d.join("s.json").to_str().unwrap()]);
+    let (code, err, png) = run_scene(&d, SPHERE_100W, &["--stats", d.join("s.json").to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(png.exists());
     let stats: serde_json::Value =
@@ -127,30 +106,30 @@ fn renders_png_and_exr_with_stats() {
 fn bad_scenes_exit_2_with_located_messages() {
     let d = tmpdir("bad");
     let cases: Vec<(String, &str)> = vec![
-        (GOOD.replace("[camera]", "[camera"), "s.toml:2:"),
+        (SPHERE_100W.replace("[camera]", "[camera"), "s.toml:2:"),
         (
-            GOOD.replace("model = \"lambert\"", "model = \"lamberr\""),
+            SPHERE_100W.replace("model = \"lambert\"", "model = \"lamberr\""),
             "unknown BRDF model `lamberr` (did you mean `lambert`?)",
         ),
-        (GOOD.replace("radius = 1", "radus = 1"), "unknown field `radus` (did you mean `radius`?)"),
-        (GOOD.replace("radius = 1", "radius = -1"), "`radius` must be positive, found -1"),
-        (GOOD.replace("power_w = 100", "power_w = -5"), "`power_w` must be ≥ 0, found -5"),
-        (GOOD.replace("[24, 16]", "[-24, 16]"), "resolution -24×16 must be positive"),
-        (GOOD.replace("radius = 1", "radius = nan"), "`radius` is NaN, not a finite number"),
-        (GOOD.replace("albedo = 0.5", "albedo = 1.5"), "outside [0, 1]"),
-        (GOOD.replace("albedo = 0.5", "albdo = 0.5"), "did you mean `albedo`?"),
-        (GOOD.replace("[24, 16]", "[65536, 65536]"), "needs about"),
-        (GOOD.replace("material = \"m\"", "material = \"n\""), "unknown material `n`"),
+        (SPHERE_100W.replace("radius = 1", "radus = 1"), "unknown field `radus` (did you mean `radius`?)"),
+        (SPHERE_100W.replace("radius = 1", "radius = -1"), "`radius` must be positive, found -1"),
+        (SPHERE_100W.replace("power_w = 100", "power_w = -5"), "`power_w` must be ≥ 0, found -5"),
+        (SPHERE_100W.replace("[24, 16]", "[-24, 16]"), "resolution -24×16 must be positive"),
+        (SPHERE_100W.replace("radius = 1", "radius = nan"), "`radius` is NaN, not a finite number"),
+        (SPHERE_100W.replace("albedo = 0.5", "albedo = 1.5"), "outside [0, 1]"),
+        (SPHERE_100W.replace("albedo = 0.5", "albdo = 0.5"), "did you mean `albedo`?"),
+        (SPHERE_100W.replace("[24, 16]", "[65536, 65536]"), "needs about"),
+        (SPHERE_100W.replace("material = \"m\"", "material = \"n\""), "unknown material `n`"),
         (
-            GOOD.replace("power_w = 100", "power_w = 100\nradius_m = -0.1"),
+            SPHERE_100W.replace("power_w = 100", "power_w = 100\nradius_m = -0.1"),
             "s.toml:11:12: `radius_m` is -0.1; it must be finite and ≥ 0 (metres)",
         ),
         (
-            GOOD.replace("power_w = 100", "power_w = 100\nradius_m = nan"),
+            SPHERE_100W.replace("power_w = 100", "power_w = 100\nradius_m = nan"),
             "s.toml:11:12: `radius_m` is NaN; it must be finite and ≥ 0",
         ),
         (
-            GOOD.replace(
+            SPHERE_100W.replace(
                 "type = \"point\"\nposition = [2, 2, 3]\npower_w = 100",
                 "type = \"directional\"\ndirection = [0, 0, -1]\nirradiance_scale = 1\nradius_m = 0.1",
             ),
@@ -167,7 +146,7 @@ fn bad_scenes_exit_2_with_located_messages() {
         assert!(!out.exists(), "a failed render wrote {}", out.display());
     }
     // positions point at the offending value
-    let (_, err, _) = run_scene(&d, &GOOD.replace("radius = 1", "radius = -1"), &[]);
+    let (_, err, _) = run_scene(&d, &SPHERE_100W.replace("radius = 1", "radius = -1"), &[]);
     assert!(err.contains("s.toml:18:10:"), "{err}");
 }
 
@@ -180,7 +159,7 @@ fn bad_flags_exit_2() {
         (vec!["--spectral", "magic"], "unknown spectral mode"),
         (vec!["--threads", "0"], "--threads"),
     ] {
-        let (code, err, _) = run_scene(&d, GOOD, &args);
+        let (code, err, _) = run_scene(&d, SPHERE_100W, &args);
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(want), "{args:?}: {err}");
     }
@@ -194,7 +173,7 @@ fn bad_flags_exit_2() {
 #[test]
 fn render_notes_the_spike_only_when_some_light_has_no_radius() {
     let d = tmpdir("spike-note");
-    let htsg = GOOD.replace(
+    let htsg = SPHERE_100W.replace(
         "model = \"lambert\"\nalbedo = 0.5",
         "model = \"htsg\"\nmetal = \"Al\"\nsigma0_um = 0.05\ntau_um = 1.0",
     );

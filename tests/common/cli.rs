@@ -25,3 +25,26 @@ pub fn scratch(suite: &str, name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// A Lambertian sphere (albedo 0.5) under a 100 W radiant point light, 24×16 px: a valid scene to
+/// break one field at a time, and very dark at EV 0 (docs/scene-format.md, "Light magnitudes").
+pub const SPHERE_100W: &str = r#"
+[camera]
+position = [0, 0, 5]
+look_at = [0, 0, 0]
+resolution = [24, 16]
+
+[[lights]]
+type = "point"
+position = [2, 2, 3]
+power_w = 100
+
+[materials.m]
+model = "lambert"
+albedo = 0.5
+
+[[objects]]
+shape = "sphere"
+radius = 1
+material = "m"
+"#;
