@@ -9,6 +9,7 @@
 use std::sync::Arc;
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 use crate::brdf::ScalarSpectral;
 use crate::colour::Observer;
@@ -45,25 +46,34 @@ impl XyzTable {
         let cmf = observer.cmf();
         // the weights S·cmf/Σȳ of every 1 nm wavelength
         let w: Vec<DVec3> = (0..N_1NM).map(|i| cmf.xyz[i] * (s_1nm[i] / cmf.y_sum)).collect();
-        let mut evals = 0u64;
-        let mut values = vec![0.0; N_1NM];
-        let mut exact = |x: f64| -> DVec3 {
-            evals += N_1NM as u64;
-            f.eval_1nm(x, &mut values);
-            let mut acc = DVec3::ZERO;
-            for (wi, v) in w.iter().zip(&values) {
-                acc += *wi * *v;
-            }
-            acc
+        // Each node's 1 nm sum is independent of the others, so a batch of nodes is shared out
+        // over the current rayon pool (the render's, when the plan is built inside it); every
+        // node is the same f64 sum whichever thread computes it, so the table has the same bits.
+        let exact_all = |xs: Vec<f64>| -> Vec<DVec3> {
+            xs.into_par_iter()
+                .with_min_len(8)
+                .map_init(
+                    || vec![0.0; N_1NM],
+                    |values, x| {
+                        f.eval_1nm(x, values);
+                        let mut acc = DVec3::ZERO;
+                        for (wi, v) in w.iter().zip(values.iter()) {
+                            acc += *wi * *v;
+                        }
+                        acc
+                    },
+                )
+                .collect()
         };
         let x_of = |u: f64| fast + (slow - fast) * u * u;
         let mut n = 64usize;
-        let mut nodes: Vec<DVec3> = (0..n).map(|i| exact(x_of(i as f64 / (n - 1) as f64))).collect();
+        let mut nodes = exact_all((0..n).map(|i| x_of(i as f64 / (n - 1) as f64)).collect());
+        let mut evals = (n * N_1NM) as u64;
         loop {
             // midpoints of the current table are the odd nodes of the doubled one
             let m = 2 * n - 1;
-            let mids: Vec<DVec3> =
-                (0..n - 1).map(|i| exact(x_of((2 * i + 1) as f64 / (m - 1) as f64))).collect();
+            let mids = exact_all((0..n - 1).map(|i| x_of((2 * i + 1) as f64 / (m - 1) as f64)).collect());
+            evals += ((n - 1) * N_1NM) as u64;
             let err = mids
                 .iter()
                 .enumerate()

@@ -172,16 +172,17 @@ pub fn render_with_bins(
     stats.sphere_tessellation_segments = plan.sphere_segments.unwrap_or(0);
     world.set_hit_needs(plan.hit_needs);
 
-    let t = Instant::now();
-    let ctx = integrator::Context::new(scene, &world, &plan)?;
-    stats.seconds.precompute = t.elapsed().as_secs_f64() + (t_world - stats.seconds.bvh).max(0.0);
-    ctx.fill_precompute_stats(&mut stats);
-
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.unwrap_or(0))
         .build()
         .map_err(|e| Error::Internal(format!("thread pool: {e}")))?;
     stats.threads = pool.current_num_threads();
+
+    // built inside the pool: the precompute's tables share their nodes out over its threads
+    let t = Instant::now();
+    let ctx = pool.install(|| integrator::Context::new(scene, &world, &plan))?;
+    stats.seconds.precompute = t.elapsed().as_secs_f64() + (t_world - stats.seconds.bvh).max(0.0);
+    ctx.fill_precompute_stats(&mut stats);
 
     let t = Instant::now();
     let (film, counters) = render_tiles(&ctx, &pool, opts, w, h);

@@ -6,7 +6,7 @@
 //! With c = cosθ, s² = sin²θ = (1 − c)(1 + c):
 //! ```text
 //!   t1      = n² − k² − s²  =  (n − 1)(n + 1) − k² + c²
-//!   a² + b² = √(t1² + 4n²k²)         (`hypot`, never a difference)
+//!   a² + b² = √(t1² + 4n²k²)         (a sum of squares, never a difference)
 //!   a²      = ½(a² + b² + t1),  b² = ½(a² + b² − t1)
 //!   R_s     = ((a − c)² + b²) / ((a + c)² + b²)
 //!   R_p     = R_s · ((a c − s²)² + b² c²) / ((a c + s²)² + b² c²)
@@ -160,7 +160,7 @@ fn reflectances<T: Real>(c: T, cs: T, inv_s: T, t1: T, h: T, p: T) -> (T, T) {
     (rs.min(T::ONE), (rs * ratio).min(T::ONE))
 }
 
-/// R_s and R_p, f64 reference (real form, `hypot`), for light from vacuum at cosθ onto
+/// R_s and R_p, f64 reference (real form, a² + b² without overflow), for light from vacuum at cosθ onto
 /// η = n + ik.
 ///
 /// At normal incidence both are ((n − 1)² + k²) / ((n + 1)² + k²); at grazing incidence both
@@ -188,9 +188,22 @@ pub fn conductor_polarized_f64(cos_theta: f64, n: f64, k: f64) -> Polarized<f64>
     let (n, k, cs) = (n * inv_s, k * inv_s, c * inv_s);
     let t1 = t1_f64(n, k, c, inv_s);
     let p = 2.0 * (n * k).abs();
-    let h = t1.hypot(p); // a² + b²
+    let h = sum_of_squares_root(t1, p); // a² + b²
     let (rs, rp) = reflectances(c, cs, inv_s, t1, h, p);
     Polarized { rs, rp }
+}
+
+/// √(x² + y²) for the f64 reference: the plain root of the sum of squares (relative error
+/// below 2 ulp, against `hypot`'s 1; no cancellation, both terms are squares) where neither
+/// square can overflow nor the larger underflow, `hypot` outside that range (|x|, |y| reach 2⁵¹³
+/// for unscaled inputs up to 2²⁵⁶). The table precompute of the `auto` mode evaluates this once
+/// per node and nanometre, and glibc's `hypot` was a third of its time.
+#[inline(always)]
+fn sum_of_squares_root(x: f64, y: f64) -> f64 {
+    const LO: f64 = 3.054_936_363_499_605e-151; // 2^-500
+    const HI: f64 = 3.273_390_607_896_142e150; // 2^500
+    let m = x.abs().max(y.abs());
+    if m > LO && m < HI { (x * x + y * y).sqrt() } else { x.hypot(y) }
 }
 
 /// Unpolarised R, f64 reference.

@@ -145,3 +145,26 @@ fn scalar_spectral_lanes_match_f64() {
     assert_eq!(out[3], 1.0);
     assert!((out[1] as f64 - conductor_f64(0.5, 1.2, 2.0)).abs() < 1e-6);
 }
+
+/// The f64 reference's a² + b² = √(t1² + p²): within 2 ulp of `hypot` at every magnitude,
+/// including both sides of the range where it hands over to `hypot`.
+#[test]
+fn sum_of_squares_root_is_hypot_to_two_ulp() {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..200_000 {
+        let ex = (next() * 2100.0 - 1050.0).floor() as i32;
+        let x = (1.0 + next()) * 2f64.powi(ex) * if next() < 0.5 { -1.0 } else { 1.0 };
+        let y = x * (next() * 2.0) * 2f64.powi((next() * 80.0 - 40.0) as i32);
+        let (h, r) = (super::sum_of_squares_root(x, y), x.hypot(y));
+        assert!(h.is_finite() == r.is_finite(), "{x:e} {y:e}: {h:e} vs {r:e}");
+        if r.is_finite() && r > 0.0 {
+            assert!(((h - r) / r).abs() <= 2.0 * f64::EPSILON, "{x:e} {y:e}: {h:e} vs {r:e}");
+        }
+    }
+}
