@@ -75,7 +75,9 @@ pub fn write(img: &LinearImage, path: &Path, opts: &WriteOptions) -> Result<Writ
     Ok(report)
 }
 
-/// Writes one PIZ-compressed, 64²-tiled layer of `channels` to `file`, tagged with the sRGB
+/// Writes one ZIP-compressed (16 scanlines per zlib block within each tile: lossless, and on
+/// prism's images 2–4× faster to write than PIZ at an equal or smaller size, see
+/// docs/output.md), 64²-tiled layer of `channels` to `file`, tagged with the sRGB
 /// primaries and D65 white (`chromaticities`), its header attributes sorted by name
 /// ([`super::exr_header`]); errors name `shown` (the user's path when `file` is its
 /// temporary twin).
@@ -87,7 +89,7 @@ pub(super) fn write_srgb_layer(
     channels: SmallVec<[AnyChannel<FlatSamples>; 4]>,
 ) -> Result<(), Error> {
     let encoding = Encoding {
-        compression: Compression::PIZ,
+        compression: Compression::ZIP16,
         blocks: Blocks::Tiles(Vec2(64, 64)),
         line_order: LineOrder::Increasing,
     };

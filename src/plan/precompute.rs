@@ -98,16 +98,16 @@ impl Precomputed {
                         TermData::Xyz(shape_values.iter().map(|v| xyz_1nm(s, v, observer)).collect())
                     }
                     (TermHow::Table, SpectralFactor::OfScalar(f)) => {
-                        let mut tabs = Vec::new();
-                        for v in &shape_values {
-                            let (t, evals) = XyzTable::build(f, v, observer, plan.table_tolerance);
+                        // one evaluation of f per node serves every light shape's table
+                        let (tabs, evals) =
+                            XyzTable::build_for_shapes(f, &shape_values, observer, plan.table_tolerance);
+                        stats.per_wavelength_evaluations += evals;
+                        for t in &tabs {
                             stats.tables += 1;
                             stats.bytes += t.bytes() as u64;
                             stats.nodes += t.len() as u64;
-                            stats.per_wavelength_evaluations += evals;
-                            tabs.push(Arc::new(t));
                         }
-                        TermData::Table(tabs)
+                        TermData::Table(tabs.into_iter().map(Arc::new).collect())
                     }
                     (TermHow::Quadrature { k, .. }, SpectralFactor::LambdaInside) => {
                         let mut rules = Vec::new();

@@ -40,58 +40,96 @@ impl XyzTable {
         observer: Observer,
         tol: f64,
     ) -> (XyzTable, u64) {
+        let (mut tables, evals) = XyzTable::build_for_shapes(f, &[s_1nm], observer, tol);
+        (tables.remove(0), evals)
+    }
+
+    /// [`XyzTable::build`] for several light shapes at once: every shape's table has the nodes
+    /// of the same dyadic sequence, so `f(x, λ)` is evaluated once per node (471 values) and
+    /// weighted by each shape still refining; a shape stops where its own midpoint error meets
+    /// `tol`. Each table has the bits [`XyzTable::build`] gives it alone; the count returned is
+    /// of the evaluations of `f` made (one per node and nanometre, whatever the shape count).
+    pub fn build_for_shapes(
+        f: &Arc<dyn ScalarSpectral>,
+        shapes: &[&[f64]],
+        observer: Observer,
+        tol: f64,
+    ) -> (Vec<XyzTable>, u64) {
+        if shapes.is_empty() {
+            return (Vec::new(), 0);
+        }
         let (lo, hi) = f.domain();
         let fast = f.refine_toward();
         let slow = if fast == lo { hi } else { lo };
         let cmf = observer.cmf();
-        // the weights S·cmf/Σȳ of every 1 nm wavelength
-        let w: Vec<DVec3> = (0..N_1NM).map(|i| cmf.xyz[i] * (s_1nm[i] / cmf.y_sum)).collect();
-        // Each node's 1 nm sum is independent of the others, so a batch of nodes is shared out
+        // the weights S·cmf/Σȳ of every 1 nm wavelength, per shape
+        let w: Vec<Vec<DVec3>> =
+            shapes.iter().map(|s| (0..N_1NM).map(|i| cmf.xyz[i] * (s[i] / cmf.y_sum)).collect()).collect();
+        // Each node's 1 nm sums are independent of the others, so a batch of nodes is shared out
         // over the current rayon pool (the render's, when the plan is built inside it); every
-        // node is the same f64 sum whichever thread computes it, so the table has the same bits.
-        let exact_all = |xs: Vec<f64>| -> Vec<DVec3> {
+        // node is the same f64 sum whichever thread computes it, so the tables have the same bits.
+        let exact_all = |xs: Vec<f64>, active: &[usize]| -> Vec<Vec<DVec3>> {
             xs.into_par_iter()
                 .with_min_len(8)
                 .map_init(
                     || vec![0.0; N_1NM],
                     |values, x| {
                         f.eval_1nm(x, values);
-                        let mut acc = DVec3::ZERO;
-                        for (wi, v) in w.iter().zip(values.iter()) {
-                            acc += *wi * *v;
-                        }
-                        acc
+                        active
+                            .iter()
+                            .map(|&s| {
+                                let mut acc = DVec3::ZERO;
+                                for (wi, v) in w[s].iter().zip(values.iter()) {
+                                    acc += *wi * *v;
+                                }
+                                acc
+                            })
+                            .collect()
                     },
                 )
                 .collect()
         };
         let x_of = |u: f64| fast + (slow - fast) * u * u;
         let mut n = 64usize;
-        let mut nodes = exact_all((0..n).map(|i| x_of(i as f64 / (n - 1) as f64)).collect());
+        let mut active: Vec<usize> = (0..shapes.len()).collect();
+        let first = exact_all((0..n).map(|i| x_of(i as f64 / (n - 1) as f64)).collect(), &active);
+        // nodes[s]: shape s's current nodes
+        let mut nodes: Vec<Vec<DVec3>> =
+            (0..shapes.len()).map(|s| first.iter().map(|v| v[s]).collect()).collect();
         let mut evals = (n * N_1NM) as u64;
-        loop {
-            // midpoints of the current table are the odd nodes of the doubled one
+        let mut done: Vec<Option<XyzTable>> = vec![None; shapes.len()];
+        while !active.is_empty() {
+            // midpoints of the current tables are the odd nodes of the doubled ones
             let m = 2 * n - 1;
-            let mids = exact_all((0..n - 1).map(|i| x_of((2 * i + 1) as f64 / (m - 1) as f64)).collect());
+            let mids =
+                exact_all((0..n - 1).map(|i| x_of((2 * i + 1) as f64 / (m - 1) as f64)).collect(), &active);
             evals += ((n - 1) * N_1NM) as u64;
-            let err = mids
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (*v - 0.5 * (nodes[i] + nodes[i + 1])).abs().max_element())
-                .fold(0.0, f64::max);
-            if err <= tol || m > MAX_NODES {
-                let values = nodes.iter().map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect();
-                return (XyzTable { x_fast: fast, x_slow: slow, values, max_midpoint_error: err }, evals);
+            let mut still = Vec::new();
+            for (j, &s) in active.iter().enumerate() {
+                let ns = &nodes[s];
+                let err = mids
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| (v[j] - 0.5 * (ns[i] + ns[i + 1])).abs().max_element())
+                    .fold(0.0, f64::max);
+                if err <= tol || m > MAX_NODES {
+                    let values = ns.iter().map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect();
+                    done[s] = Some(XyzTable { x_fast: fast, x_slow: slow, values, max_midpoint_error: err });
+                    continue;
+                }
+                let mut next = Vec::with_capacity(m);
+                for i in 0..n - 1 {
+                    next.push(ns[i]);
+                    next.push(mids[i][j]);
+                }
+                next.push(ns[n - 1]);
+                nodes[s] = next;
+                still.push(s);
             }
-            let mut next = Vec::with_capacity(m);
-            for i in 0..n - 1 {
-                next.push(nodes[i]);
-                next.push(mids[i]);
-            }
-            next.push(nodes[n - 1]);
-            nodes = next;
+            active = still;
             n = m;
         }
+        (done.into_iter().map(|t| t.expect("every shape's table is finished")).collect(), evals)
     }
 
     /// Number of samples.
@@ -158,5 +196,29 @@ mod tests {
         }
         assert!(worst <= 1e-5, "worst {worst:e} with {} nodes", t.len());
         assert_eq!(t.lookup(-1.0), t.lookup(0.0));
+    }
+
+    /// Shared nodes change no bit: each shape's table from one joint build equals its table
+    /// built alone, and the joint build costs the evaluations of the longest single one.
+    #[test]
+    fn shapes_built_together_have_the_bits_of_each_built_alone() {
+        let f: Arc<dyn ScalarSpectral> = Arc::new(Edge);
+        // flat, a blue ramp, a red spike: different spectra, different refinement depths
+        let flat = vec![1.0; N_1NM];
+        let ramp: Vec<f64> = (0..N_1NM).map(|i| 2.0 - i as f64 / N_1NM as f64).collect();
+        let spike: Vec<f64> = (0..N_1NM).map(|i| if (280..300).contains(&i) { 40.0 } else { 0.01 }).collect();
+        let shapes: Vec<&[f64]> = vec![&flat, &ramp, &spike];
+        for tol in [1e-3, 1e-5, 1e-7] {
+            let (joint, evals) = XyzTable::build_for_shapes(&f, &shapes, Observer::Cie1931_2, tol);
+            let mut most = 0;
+            for (s, t) in shapes.iter().zip(&joint) {
+                let (alone, e) = XyzTable::build(&f, s, Observer::Cie1931_2, tol);
+                most = most.max(e);
+                assert_eq!(alone.values, t.values, "tol {tol}");
+                assert_eq!(alone.max_midpoint_error.to_bits(), t.max_midpoint_error.to_bits());
+            }
+            assert_eq!(evals, most, "tol {tol}");
+        }
+        assert!(XyzTable::build_for_shapes(&f, &[], Observer::Cie1931_2, 1e-5).0.is_empty());
     }
 }
