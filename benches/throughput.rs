@@ -21,7 +21,10 @@
 //! from every camera hit to the light (`World::occluded`, any hit), and incoherent rays between
 //! random points around the model.
 //!
-//! `cargo bench --bench throughput [-- --size 256 --runs 3 --only copper,mesh --level 8]`
+//! `--bvh-hash` also prints a hash of the bits of every BVH row's answers (hit records and shadow
+//! results), to check that a BVH change finds the same hits.
+//!
+//! `cargo bench --bench throughput [-- --size 256 --runs 3 --only copper,mesh,bvh --level 8 --bvh-hash]`
 
 use std::path::{Path, PathBuf};
 
@@ -227,6 +230,59 @@ impl Lcg {
     }
 }
 
+/// A running FNV-1a hash of 32-bit words (the BVH rows' checksum of every hit's bits).
+struct Fnv(u64);
+impl Fnv {
+    fn word(&mut self, w: u32) {
+        for b in w.to_le_bytes() {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100000001b3);
+        }
+    }
+    fn vec3(&mut self, v: Vec3) {
+        for x in v.to_array() {
+            self.word(x.to_bits());
+        }
+    }
+}
+
+/// The hash of every closest hit's bits (object, primitive, t, point, normals, uv, barycentrics).
+fn hits_hash(hits: &[Option<Hit>]) -> u64 {
+    let mut h = Fnv(0xcbf29ce484222325);
+    for hit in hits {
+        let Some(x) = hit else {
+            h.word(u32::MAX);
+            continue;
+        };
+        h.word(x.object);
+        h.word(x.primitive);
+        h.word(x.t.to_bits());
+        for v in [x.p, x.p_error, x.ng, x.ns, x.dpdu, x.bary] {
+            h.vec3(v);
+        }
+        for u in x.uv.to_array() {
+            h.word(u.to_bits());
+        }
+    }
+    h.0
+}
+
+// One function per BVH row so that a profiler (`perf report`, `valgrind --tool=callgrind
+// --toggle-collect='*camera_pass*'`) can tell them apart.
+#[inline(never)]
+fn camera_pass(world: &prism::geometry::World, rays: &[Ray]) -> usize {
+    rays.iter().filter(|r| world.intersect(r).is_some()).count()
+}
+
+#[inline(never)]
+fn shadow_pass(world: &prism::geometry::World, hits: &[Hit], light: Vec3) -> usize {
+    hits.iter().filter(|h| world.occluded(h, light)).count()
+}
+
+#[inline(never)]
+fn incoherent_pass(world: &prism::geometry::World, rays: &[Ray]) -> usize {
+    rays.iter().filter(|r| world.intersect(r).is_some()).count()
+}
+
 fn bvh_rows(sc: &Scene, runs: u32) {
     let world = render::world::build(sc).expect("world");
     let cam = &sc.camera;
@@ -242,11 +298,11 @@ fn bvh_rows(sc: &Scene, runs: u32) {
             }
         }
     }
-    let (cr, nh) =
-        ray_rate(rays.len(), runs, || rays.iter().filter(|r| world.intersect(r).is_some()).count());
-    let hits: Vec<Hit> = rays.iter().filter_map(|r| world.intersect(r)).collect();
+    let (cr, nh) = ray_rate(rays.len(), runs, || camera_pass(&world, &rays));
+    let cam_hits: Vec<Option<Hit>> = rays.iter().map(|r| world.intersect(r)).collect();
+    let hits: Vec<Hit> = cam_hits.iter().flatten().copied().collect();
     let light = sc.lights[0].sample(DVec3::ZERO).p_light.expect("a point light").as_vec3();
-    let (sr, occ) = ray_rate(hits.len(), runs, || hits.iter().filter(|h| world.occluded(h, light)).count());
+    let (sr, occ) = ray_rate(hits.len(), runs, || shadow_pass(&world, &hits, light));
     let mut rng = Lcg(3);
     let random: Vec<Ray> = (0..rays.len())
         .map(|_| {
@@ -255,12 +311,20 @@ fn bvh_rows(sc: &Scene, runs: u32) {
             Ray::new(o, (t - o).normalize())
         })
         .collect();
-    let (rr, nr) =
-        ray_rate(random.len(), runs, || random.iter().filter(|r| world.intersect(r).is_some()).count());
+    let (rr, nr) = ray_rate(random.len(), runs, || incoherent_pass(&world, &random));
     let pct = |a: usize, b: usize| 100.0 * a as f64 / b as f64;
     println!("| camera (closest hit, {:.1} % hit) | {} | {cr:.3} |", pct(nh, rays.len()), rays.len());
     println!("| shadow (any hit, {:.1} % occluded) | {} | {sr:.3} |", pct(occ, hits.len()), hits.len());
     println!("| incoherent (closest hit, {:.1} % hit) | {} | {rr:.3} |", pct(nr, random.len()), random.len());
+    if args().iter().any(|a| a == "--bvh-hash") {
+        // the bits of every hit and every shadow answer: equal before and after a BVH change
+        let occluded: Vec<bool> = hits.iter().map(|h| world.occluded(h, light)).collect();
+        let mut s = Fnv(0xcbf29ce484222325);
+        occluded.iter().for_each(|&o| s.word(o as u32));
+        let incoherent: Vec<Option<Hit>> = random.iter().map(|r| world.intersect(r)).collect();
+        println!();
+        println!("hashes: camera {:016x} shadow {:016x} incoherent {:016x}", hits_hash(&cam_hits), s.0, hits_hash(&incoherent));
+    }
 }
 
 fn main() {
