@@ -61,7 +61,11 @@ struct NodeRay {
     inv: Vec3A,
     /// −1 on axes where the ray goes up (the near plane is the box's min), +1 where it goes down.
     near_pad: Vec3A,
+    #[cfg(not(target_arch = "x86_64"))]
     neg: [bool; 3],
+    /// All ones on the axes where `neg` holds: swaps a child's (min, max) bytes to (near, far).
+    #[cfg(target_arch = "x86_64")]
+    swap: [std::arch::x86_64::__m128i; 3],
     t_min: f32,
 }
 
@@ -77,7 +81,19 @@ impl NodeRay {
             if neg[1] { 1.0 } else { -1.0 },
             if neg[2] { 1.0 } else { -1.0 },
         );
-        NodeRay { o: Vec3A::from(ray.o), inv, near_pad, neg, t_min: ray.t_min }
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        let swap = neg.map(|n| unsafe { std::arch::x86_64::_mm_set1_epi32(-(n as i32)) });
+        NodeRay {
+            o: Vec3A::from(ray.o),
+            inv,
+            near_pad,
+            #[cfg(not(target_arch = "x86_64"))]
+            neg,
+            #[cfg(target_arch = "x86_64")]
+            swap,
+            t_min: ray.t_min,
+        }
     }
 }
 
@@ -85,55 +101,67 @@ impl NodeRay {
 ///
 /// Child box planes are `p + q·e` (q the 8-bit quantised coordinate), so a slab distance is
 /// `t = q·a + b` with `a = e/d`, `b = (p − o)/d`. Widening the box by one step on each side is
-/// free: the near plane uses `b_n = b + pad·a`, the far one `b_f = b − pad·a`.
-/// Which of the node's 8 children the ray may enter before `t_max`, as obvhs's hit mask.
-///
-/// Child box planes are `p + q·e` (q the 8-bit quantised coordinate), so a slab distance is
-/// `t = q·a + b` with `a = e/d`, `b = (p − o)/d`. Widening the box by one step on each side is
-/// free: the near plane uses `b_n = b + pad·a`, the far one `b_f = b − pad·a`. Four children
-/// at a time with SSE2 (the x86_64 baseline), laid out like obvhs's own node test.
+/// free: the near plane uses `b_n = b + pad·a`, the far one `b_f = b − pad·a`. All 8 children
+/// with SSE2 (the x86_64 baseline): each axis's 16 bytes (8 minima, then 8 maxima) are loaded at
+/// once, swapped to (near, far) order by the ray's precomputed sign mask and widened to f32
+/// (exact: the bytes are integers below 256), and the hit mask is assembled without branches.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn node_hits(node: &CwBvhNode, r: &NodeRay, t_max: f32, oct_inv4: u32) -> u32 {
     use std::arch::x86_64::*;
-    let a = node.compute_extent() * r.inv;
+    let base = (node as *const CwBvhNode).cast::<u8>();
+    // SAFETY: SSE2 is part of the x86_64 baseline; the 4-byte read at `e` stays in the node.
+    // The extent `2^(e−127)` per axis is `f32::from_bits(e << 23)` as in `compute_extent`,
+    // for the three exponent bytes at once (the fourth lane, `imask`, is cleared).
+    let extent = unsafe {
+        let e = _mm_cvtsi32_si128(base.add(EXP).cast::<i32>().read_unaligned() & 0x00ff_ffff);
+        let zero = _mm_setzero_si128();
+        _mm_castsi128_ps(_mm_slli_epi32(_mm_unpacklo_epi16(_mm_unpacklo_epi8(e, zero), zero), 23))
+    };
+    let a = Vec3A::from(extent) * r.inv;
     let b = (Vec3A::from(node.p) - r.o) * r.inv;
     let (bn, bf) = (b + r.near_pad * a, b - r.near_pad * a);
     let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
-    let mut hit_mask = 0u32;
-    #[inline(always)]
-    fn quad(v: &[u8; 8], i: usize) -> __m128 {
-        let q = |k: usize| v[i * 4 + k] as f32;
-        // SAFETY: SSE2 is part of the x86_64 baseline.
-        unsafe { _mm_set_ps(q(3), q(2), q(1), q(0)) }
-    }
-    // SAFETY: SSE2 is part of the x86_64 baseline; no memory is touched through pointers.
+    // SAFETY: SSE2 is part of the x86_64 baseline. Each unaligned 16-byte load reads one axis's
+    // `child_min` and `child_max` arrays, which are adjacent inside the `#[repr(C)]` node
+    // (checked at compile time next to `MIN_X`), through a pointer that covers the whole node.
     unsafe {
+        let zero = _mm_setzero_si128();
+        // (near q, far q) of children 0–3 and 4–7 on one axis
+        let axis = |offset: usize, swap: __m128i| {
+            let v = _mm_loadu_si128(base.add(offset).cast::<__m128i>());
+            let v = _mm_xor_si128(v, _mm_and_si128(_mm_xor_si128(v, _mm_shuffle_epi32(v, 0x4e)), swap));
+            let (n, f) = (_mm_unpacklo_epi8(v, zero), _mm_unpackhi_epi8(v, zero));
+            let cvt = |x| _mm_cvtepi32_ps(x);
+            (
+                [cvt(_mm_unpacklo_epi16(n, zero)), cvt(_mm_unpackhi_epi16(n, zero))],
+                [cvt(_mm_unpacklo_epi16(f, zero)), cvt(_mm_unpackhi_epi16(f, zero))],
+            )
+        };
+        let (nx, fx) = axis(MIN_X, r.swap[0]);
+        let (ny, fy) = axis(MIN_Y, r.swap[1]);
+        let (nz, fz) = axis(MIN_Z, r.swap[2]);
         let (ax, ay, az) = (_mm_set1_ps(a.x), _mm_set1_ps(a.y), _mm_set1_ps(a.z));
         let (bnx, bny, bnz) = (_mm_set1_ps(bn.x), _mm_set1_ps(bn.y), _mm_set1_ps(bn.z));
         let (bfx, bfy, bfz) = (_mm_set1_ps(bf.x), _mm_set1_ps(bf.y), _mm_set1_ps(bf.z));
         let (lo, hi, scale) = (_mm_set1_ps(r.t_min), _mm_set1_ps(t_max), _mm_set1_ps(FAR_SCALE));
-        for i in 0..2 {
-            let slab = |min: &[u8; 8], max: &[u8; 8], neg: bool, a, bn, bf| {
-                let (ql, qh) = (quad(min, i), quad(max, i));
-                let (qn, qf) = if neg { (qh, ql) } else { (ql, qh) };
-                (_mm_add_ps(_mm_mul_ps(qn, a), bn), _mm_add_ps(_mm_mul_ps(qf, a), bf))
-            };
-            let (tnx, tfx) = slab(&node.child_min_x, &node.child_max_x, r.neg[0], ax, bnx, bfx);
-            let (tny, tfy) = slab(&node.child_min_y, &node.child_max_y, r.neg[1], ay, bny, bfy);
-            let (tnz, tfz) = slab(&node.child_min_z, &node.child_max_z, r.neg[2], az, bnz, bfz);
+        let t = |q, a, b| _mm_add_ps(_mm_mul_ps(q, a), b);
+        let hit = |i: usize| {
+            let (tnx, tny, tnz) = (t(nx[i], ax, bnx), t(ny[i], ay, bny), t(nz[i], az, bnz));
+            let (tfx, tfy, tfz) = (t(fx[i], ax, bfx), t(fy[i], ay, bfy), t(fz[i], az, bfz));
             let near = _mm_max_ps(_mm_max_ps(tnx, tny), _mm_max_ps(tnz, lo));
             let far = _mm_min_ps(_mm_mul_ps(_mm_min_ps(_mm_min_ps(tfx, tfy), tfz), scale), hi);
-            let mask = _mm_movemask_ps(_mm_cmple_ps(near, far));
-            for j in 0..4 {
-                if mask & (1 << j) != 0 {
-                    let k = i * 4 + j;
-                    hit_mask |= extract_byte64(child_bits8, k) << extract_byte64(bit_index8, k);
-                }
-            }
+            _mm_castps_si128(_mm_cmple_ps(near, far))
+        };
+        // one byte per child: 0xff where it is hit
+        let bytes = _mm_packs_epi16(_mm_packs_epi32(hit(0), hit(1)), zero);
+        let hit_bits8 = child_bits8 & _mm_cvtsi128_si64(bytes) as u64;
+        let mut hit_mask = 0u32;
+        for k in 0..8 {
+            hit_mask |= extract_byte64(hit_bits8, k) << extract_byte64(bit_index8, k);
         }
+        hit_mask
     }
-    hit_mask
 }
 
 /// The same test one child at a time, for other architectures.
@@ -160,6 +188,21 @@ fn node_hits(node: &CwBvhNode, r: &NodeRay, t_max: f32, oct_inv4: u32) -> u32 {
 }
 
 const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(5);
+
+/// Byte offsets of each axis's quantised child bounds in a node: `child_min_*` then, adjacent,
+/// `child_max_*` (read 16 bytes at a time by the SSE2 node test).
+const MIN_X: usize = std::mem::offset_of!(CwBvhNode, child_min_x);
+/// Byte offset of the node's three exponent bytes `e` (followed by `imask`).
+const EXP: usize = std::mem::offset_of!(CwBvhNode, e);
+const MIN_Y: usize = std::mem::offset_of!(CwBvhNode, child_min_y);
+const MIN_Z: usize = std::mem::offset_of!(CwBvhNode, child_min_z);
+const _: () = {
+    assert!(std::mem::offset_of!(CwBvhNode, child_max_x) == MIN_X + 8);
+    assert!(std::mem::offset_of!(CwBvhNode, child_max_y) == MIN_Y + 8);
+    assert!(std::mem::offset_of!(CwBvhNode, child_max_z) == MIN_Z + 8);
+    assert!(MIN_Z + 16 <= std::mem::size_of::<CwBvhNode>());
+    assert!(std::mem::offset_of!(CwBvhNode, imask) == EXP + 3);
+};
 
 impl MeshBvh {
     /// Build over `meshes` (`(object index, mesh)`), returning the BVH and the build time.
