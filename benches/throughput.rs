@@ -323,7 +323,12 @@ fn bvh_rows(sc: &Scene, runs: u32) {
         occluded.iter().for_each(|&o| s.word(o as u32));
         let incoherent: Vec<Option<Hit>> = random.iter().map(|r| world.intersect(r)).collect();
         println!();
-        println!("hashes: camera {:016x} shadow {:016x} incoherent {:016x}", hits_hash(&cam_hits), s.0, hits_hash(&incoherent));
+        println!(
+            "hashes: camera {:016x} shadow {:016x} incoherent {:016x}",
+            hits_hash(&cam_hits),
+            s.0,
+            hits_hash(&incoherent)
+        );
     }
 }
 
