@@ -23,7 +23,7 @@ use obvhs::triangle::Triangle;
 
 use super::mesh::TriangleMesh;
 use super::ray::{Ray, gamma};
-use super::triangle::{self, TriangleHit, WatertightRay};
+use super::triangle::{self, TriangleHit, TriangleSoa, WatertightRay};
 
 /// The smallest |direction component| the node test divides by, so the inverse stays finite.
 const MIN_DIR: f32 = 1e-20;
@@ -32,8 +32,8 @@ const MIN_DIR: f32 = 1e-20;
 #[derive(Clone, Debug)]
 pub struct MeshBvh {
     cw: CwBvh,
-    /// Triangle vertices in BVH order.
-    tris: Vec<[Vec3A; 3]>,
+    /// Triangle vertices in BVH order, by coordinate (for [`triangle::intersect_soa`]).
+    tris: Vec<TriangleSoa>,
     /// Where each BVH slot's triangle came from.
     slots: Vec<Slot>,
 }
@@ -222,7 +222,7 @@ impl MeshBvh {
         let order = &cw.primitive_indices;
         let bvh_tris = order.iter().map(|&i| {
             let t = &tris[i as usize];
-            [t.v0, t.v1, t.v2]
+            TriangleSoa::new(&[t.v0, t.v1, t.v2])
         });
         let bvh = MeshBvh {
             tris: bvh_tris.collect(),
@@ -250,12 +250,12 @@ impl MeshBvh {
         let mut node;
         obvhs::traverse!(self.cw, node, state, node_hits(node, &nr, t_max, state.oct_inv4), {
             let id = state.primitive_id as usize;
-            if let Some(h) = triangle::intersect(&wr, &self.tris[id], ray.t_min, t_max) {
+            if let Some(h) = triangle::intersect_soa(&wr, &self.tris[id], ray.t_min, t_max) {
                 t_max = h.t;
                 best = Some((id, h));
             }
         });
-        best.map(|(id, hit)| BvhHit { slot: self.slots[id], positions: self.tris[id], hit })
+        best.map(|(id, hit)| BvhHit { slot: self.slots[id], positions: self.tris[id].vertices(), hit })
     }
 
     /// True when any triangle is hit in `(ray.t_min, ray.t_max)`; stops at the first.
@@ -273,7 +273,7 @@ impl MeshBvh {
         'search: {
             obvhs::traverse!(self.cw, node, state, node_hits(node, &nr, ray.t_max, state.oct_inv4), {
                 let tri = &self.tris[state.primitive_id as usize];
-                if triangle::intersect(&wr, tri, ray.t_min, ray.t_max).is_some() {
+                if triangle::intersect_soa(&wr, tri, ray.t_min, ray.t_max).is_some() {
                     hit = true;
                     break 'search;
                 }

@@ -13,7 +13,7 @@
 //! through an edge or a vertex therefore hits at least one of the triangles that share it:
 //! nothing leaks.
 
-use glam::{Mat3A, Vec3, Vec3A};
+use glam::{Mat3A, Vec3, Vec3A, Vec3Swizzles};
 
 use super::ray::{Ray, gamma};
 
@@ -22,6 +22,10 @@ use super::ray::{Ray, gamma};
 pub struct WatertightRay {
     m: Mat3A,
     o: Vec3A,
+    /// For [`intersect_soa`]: `rows[r][c]` is `m`'s entry (row r, column c) in every lane.
+    rows: [[Vec3A; 3]; 3],
+    /// For [`intersect_soa`]: each coordinate of `o` in every lane.
+    o_splat: [Vec3A; 3],
 }
 
 impl WatertightRay {
@@ -47,7 +51,12 @@ impl WatertightRay {
         cols[kx] = Vec3A::X;
         cols[ky] = Vec3A::Y;
         cols[kz] = s;
-        WatertightRay { m: Mat3A::from_cols(cols[0], cols[1], cols[2]), o: Vec3A::from(ray.o) }
+        let m = Mat3A::from_cols(cols[0], cols[1], cols[2]);
+        let (x, y, z) = (m.x_axis, m.y_axis, m.z_axis);
+        let s = Vec3A::splat;
+        let rows = [[s(x.x), s(y.x), s(z.x)], [s(x.y), s(y.y), s(z.y)], [s(x.z), s(y.z), s(z.z)]];
+        let o = Vec3A::from(ray.o);
+        WatertightRay { m, o, rows, o_splat: [s(o.x), s(o.y), s(o.z)] }
     }
 }
 
@@ -74,9 +83,14 @@ fn edge64(ax: f32, ay: f32, bx: f32, by: f32) -> f32 {
 /// Intersect the triangle `v` with the prepared ray over `t_min < t < t_max`.
 #[inline(always)]
 pub fn intersect(wr: &WatertightRay, v: &[Vec3A; 3], t_min: f32, t_max: f32) -> Option<TriangleHit> {
-    let p0 = wr.m * (v[0] - wr.o);
-    let p1 = wr.m * (v[1] - wr.o);
-    let p2 = wr.m * (v[2] - wr.o);
+    let p = [wr.m * (v[0] - wr.o), wr.m * (v[1] - wr.o), wr.m * (v[2] - wr.o)];
+    intersect_projected(&p, t_min, t_max)
+}
+
+/// [`intersect`] from the vertices already mapped to ray space (`M (v − o)`).
+#[inline(always)]
+fn intersect_projected(p: &[Vec3A; 3], t_min: f32, t_max: f32) -> Option<TriangleHit> {
+    let [p0, p1, p2] = *p;
     let mut e0 = edge(p1.x, p1.y, p2.x, p2.y);
     let mut e1 = edge(p2.x, p2.y, p0.x, p0.y);
     let mut e2 = edge(p0.x, p0.y, p1.x, p1.y);
@@ -118,6 +132,69 @@ pub fn intersect(wr: &WatertightRay, v: &[Vec3A; 3], t_min: f32, t_max: f32) -> 
     Some(TriangleHit { t, b: [e0 * inv_det, e1 * inv_det, e2 * inv_det] })
 }
 
+/// A triangle stored by coordinate for [`intersect_soa`]: `x` holds the x of v0, v1, v2 in its
+/// first three lanes, and so on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleSoa {
+    pub x: Vec3A,
+    pub y: Vec3A,
+    pub z: Vec3A,
+}
+
+impl TriangleSoa {
+    /// The triangle `v0, v1, v2` by coordinate.
+    #[inline]
+    pub fn new(v: &[Vec3A; 3]) -> Self {
+        let c = |k: usize| Vec3A::new(v[0][k], v[1][k], v[2][k]);
+        TriangleSoa { x: c(0), y: c(1), z: c(2) }
+    }
+
+    /// The vertices back (exactly).
+    #[inline]
+    pub fn vertices(&self) -> [Vec3A; 3] {
+        [0, 1, 2].map(|i| Vec3A::new(self.x[i], self.y[i], self.z[i]))
+    }
+}
+
+/// [`intersect`] with the three vertices in the lanes of one vector per coordinate: the same
+/// operations in the same order on every value, so the result has the same bits.
+///
+/// Lane i of `px` is `(m (v_i − o)).x` summed as `glam::Mat3A * Vec3A` does
+/// (`(m_x0 d_x + m_x1 d_y) + m_x2 d_z`), and lane i of `e` is `edge(p_{i+1}, p_{i+2})`, from
+/// the lanes rotated by one and by two. The sums over the lanes (`det`, `t·det`) keep the order
+/// of [`intersect`]; a hit goes on to [`intersect`]'s own tail.
+#[inline(always)]
+pub fn intersect_soa(wr: &WatertightRay, v: &TriangleSoa, t_min: f32, t_max: f32) -> Option<TriangleHit> {
+    let d = [v.x - wr.o_splat[0], v.y - wr.o_splat[1], v.z - wr.o_splat[2]];
+    let row = |r: [Vec3A; 3]| r[0] * d[0] + r[1] * d[1] + r[2] * d[2];
+    let (px, py, pz) = (row(wr.rows[0]), row(wr.rows[1]), row(wr.rows[2]));
+    let e = px.yzx() * py.zxy() - py.yzx() * px.zxy();
+    let zero = Vec3A::ZERO;
+    if e.cmpeq(zero).any() {
+        return intersect_lanes(px, py, pz, t_min, t_max);
+    }
+    if e.cmplt(zero).any() && e.cmpgt(zero).any() {
+        return None;
+    }
+    let det = e.x + e.y + e.z;
+    let ez = e * pz;
+    let ts = ez.x + ez.y + ez.z;
+    if det < 0.0 && (ts >= 0.0 || ts < t_max * det) {
+        return None;
+    }
+    if det > 0.0 && (ts <= 0.0 || ts > t_max * det) {
+        return None;
+    }
+    intersect_lanes(px, py, pz, t_min, t_max)
+}
+
+/// [`intersect`] from the projected vertices in lanes (the rare paths of [`intersect_soa`]).
+#[inline(never)]
+fn intersect_lanes(px: Vec3A, py: Vec3A, pz: Vec3A, t_min: f32, t_max: f32) -> Option<TriangleHit> {
+    let p = [0, 1, 2].map(|i| Vec3A::new(px[i], py[i], pz[i]));
+    intersect_projected(&p, t_min, t_max)
+}
+
 /// The hit point `Σ b_i v_i` and its error bound `γ7 Σ |b_i v_i|` (pbrt-v4 §6.8.4).
 #[inline]
 pub fn hit_point(v: &[Vec3; 3], b: [f32; 3]) -> (Vec3, Vec3) {
@@ -157,6 +234,47 @@ mod tests {
         assert!(hit([1.2, 0.3, 2.0], [0.0, 0.0, -1.0], &v).is_none());
         assert!(hit([0.2, 0.3, 2.0], [0.0, 0.0, 1.0], &v).is_none()); // behind
         assert!(hit([0.2, 0.3, 0.0], [1.0, 0.0, 0.0], &v).is_none()); // in the plane
+    }
+
+    #[test]
+    fn soa_test_gives_the_same_bits() {
+        // random rays at random triangles, rays through their vertices and edges, grid-aligned
+        // triangles hit along axes (exact zeros in the edge functions) and rays behind or beyond
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut f = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let (mut cases, mut hits) = (0, 0);
+        for i in 0..20_000 {
+            let grid = i % 4 == 0;
+            let q = |x: f32| if grid { (x * 4.0).round() / 4.0 } else { x };
+            let mut p = || Vec3::new(q(f()), q(f()), q(f()));
+            let v = [p(), p(), p()];
+            let o = Vec3::new(q(f()), q(f()), q(f())) * 3.0;
+            let target = match i % 3 {
+                0 => v[(i / 3) % 3],
+                1 => v[0].lerp(v[1], q(f().abs())),
+                _ => v[0] * 0.3 + v[1] * 0.3 + v[2] * 0.4 + Vec3::new(f(), f(), f()) * 0.1,
+            };
+            let d = if grid && i % 8 == 0 { Vec3::new(0.0, 0.0, 1.0) } else { target - o };
+            let va = v.map(Vec3A::from);
+            let soa = TriangleSoa::new(&va);
+            assert_eq!(soa.vertices(), va);
+            let r = Ray::new(o, d);
+            let wr = WatertightRay::new(&r);
+            for t_max in [f32::INFINITY, 0.7, 1.0] {
+                let a = intersect(&wr, &va, r.t_min, t_max);
+                let b = intersect_soa(&wr, &soa, r.t_min, t_max);
+                let bits = |h: Option<TriangleHit>| h.map(|h| (h.t.to_bits(), h.b.map(f32::to_bits)));
+                assert_eq!(bits(a), bits(b), "{v:?} {o:?} {d:?} {t_max}");
+                cases += 1;
+                hits += a.is_some() as u32;
+            }
+        }
+        assert!(hits > cases / 10, "{hits} hits of {cases}");
     }
 
     #[test]
