@@ -607,6 +607,20 @@ fn plan_states_each_lights_strategy_and_what_is_precomputed() {
         assert!(t.contains(want), "missing `{want}` in\n{t}");
     }
     assert_eq!(t.matches(radiance).count(), 3, "{t}");
+    // the mirror under area lights and a map: a ρ_s table per light shape, and the map's basis
+    let mirror = t.lines().find(|l| l.contains("delta lobe:")).expect("the mirror's delta line");
+    assert!(
+        mirror.contains("a lookup in an XYZ(x) table of ρ_s per light shape; for maps, lookups in an environment map's spectral basis tables"),
+        "{mirror}"
+    );
+    // under the map alone, only the basis tables
+    let only_map = text.split("[[lights]]").next().unwrap().to_string()
+        + &format!("[[lights]]\ntype = \"envmap\"\nfile = \"{fx}/sky_sun.exr\"\n");
+    let sc = scene::toml_format::parse("s.toml", &only_map, std::path::Path::new(".")).unwrap();
+    let t = prism::plan::print::to_text(&Plan::build(&sc));
+    let mirror = t.lines().find(|l| l.contains("delta lobe:")).expect("the mirror's delta line");
+    assert!(mirror.contains("then lookups in an environment map's spectral basis tables"), "{mirror}");
+    assert!(!mirror.contains("per light shape"), "{mirror}");
 }
 
 #[test]

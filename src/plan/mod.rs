@@ -83,6 +83,9 @@ pub struct DeltaPlan {
     pub rendered: bool,
     /// The lights whose spike is rendered (point lights with a radius, lights with extent).
     pub lights: Vec<usize>,
+    /// Those of `lights` that are environment maps: the mirror ray reads the map's spectral
+    /// basis tables (`plan::env_basis`), not a table of ρ_s per light shape.
+    pub map_lights: Vec<usize>,
     /// Why (not).
     pub reason: String,
 }
@@ -122,10 +125,15 @@ pub fn delta_plan(scene: &Scene, brdf: &dyn crate::brdf::Brdf) -> Option<DeltaPl
         (0, false) => EXTENT.to_string(),
         (_, false) => format!("{reason}; {EXTENT}"),
     };
+    let map_lights: Vec<usize> = extent
+        .iter()
+        .copied()
+        .filter(|&i| matches!(scene.lights[i].kind, crate::scene::LightKind::EnvMap))
+        .collect();
     let mut lights = radius;
     lights.extend(extent);
     lights.sort_unstable();
-    Some(DeltaPlan { factor: d.describe(), rendered: !lights.is_empty(), lights, reason })
+    Some(DeltaPlan { factor: d.describe(), rendered: !lights.is_empty(), lights, map_lights, reason })
 }
 
 /// A light with extent (area or environment): how direct lighting samples it.

@@ -32,7 +32,7 @@ pub fn to_json(p: &Plan, with_hash: bool) -> Value {
             "model": m.model,
             "ambient": m.ambient,
             "terms": m.terms.iter().map(|t| json!({"name": t.name, "factor": t.factor, "how": how_json(&t.how)})).collect::<Vec<_>>(),
-            "specular_delta": m.delta.as_ref().map(|d| json!({"factor": d.factor, "rendered": d.rendered, "lights": d.lights, "reason": d.reason})),
+            "specular_delta": m.delta.as_ref().map(|d| json!({"factor": d.factor, "rendered": d.rendered, "lights": d.lights, "map_lights": d.map_lights, "reason": d.reason})),
         })).collect::<Vec<_>>(),
         "shadow_rays": {
             "pairs": shadow_pairs,
@@ -188,7 +188,7 @@ fn materials_text(p: &Plan, s: &mut String) {
         if let Some(d) = &m.delta {
             let how = if d.rendered {
                 let eval = match p.mode {
-                    SpectralMode::Auto => "a lookup in an XYZ(x) table of ρ_s per light shape".to_string(),
+                    SpectralMode::Auto => auto_delta_text(d),
                     SpectralMode::Rgb { .. } => "ρ_s at the three lanes".to_string(),
                     mode => format!("ρ_s per wavelength ({mode})"),
                 };
@@ -202,6 +202,18 @@ fn materials_text(p: &Plan, s: &mut String) {
             let what = if matches!(p.mode, SpectralMode::Rgb { .. }) { "linear sRGB" } else { "XYZ" };
             let _ = writeln!(*s, "    {:<12} {what} of k_a·L_a precomputed", "ambient");
         }
+    }
+}
+
+/// How `auto` evaluates a rendered delta lobe: a table of ρ_s per light shape, and for an
+/// environment map the map's basis tables.
+fn auto_delta_text(d: &super::DeltaPlan) -> String {
+    const SHAPE: &str = "a lookup in an XYZ(x) table of ρ_s per light shape";
+    const MAP: &str = "lookups in an environment map's spectral basis tables (one XYZ(x) table per basis vector, its light line below)";
+    match (d.lights.len() > d.map_lights.len(), d.map_lights.is_empty()) {
+        (_, true) => SHAPE.to_string(),
+        (false, false) => MAP.to_string(),
+        (true, false) => format!("{SHAPE}; for maps, {MAP}"),
     }
 }
 
