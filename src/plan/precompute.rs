@@ -10,7 +10,7 @@ use glam::DVec3;
 
 use super::table::XyzTable;
 use super::{Plan, TermHow};
-use crate::brdf::SpectralFactor;
+use crate::brdf::{ScalarSpectral, SpectralFactor};
 use crate::error::{Error, InputError};
 use crate::scene::Scene;
 use crate::spectrum::quadrature::QuadratureRule;
@@ -76,8 +76,6 @@ fn xyz_1nm(s: &Spectrum, shape_1nm: &[f64], observer: crate::colour::Observer) -
 impl Precomputed {
     /// Build what `plan` asks for (only meaningful for `auto`).
     pub fn new(plan: &Plan, scene: &Scene) -> Result<Precomputed, Error> {
-        let observer = plan.observer;
-        let input = |e: InputError| Error::Input(e.in_file(scene.source.clone()));
         let shape_values: Vec<&[f64]> =
             plan.shapes.iter().map(|s| scene.lights[s.lights[0]].shape.values_1nm.as_slice()).collect();
         let mut stats = Precompute {
@@ -95,36 +93,13 @@ impl Precomputed {
                         stats.tables += shape_values.len() as u64;
                         stats.bytes += 24 * shape_values.len() as u64;
                         stats.per_wavelength_evaluations += (N_1NM * shape_values.len()) as u64;
-                        TermData::Xyz(shape_values.iter().map(|v| xyz_1nm(s, v, observer)).collect())
+                        TermData::Xyz(shape_values.iter().map(|v| xyz_1nm(s, v, plan.observer)).collect())
                     }
-                    (TermHow::Table, SpectralFactor::OfScalar(f)) => {
-                        let mut tabs = Vec::new();
-                        for v in &shape_values {
-                            let (t, evals) = XyzTable::build(f, v, observer, plan.table_tolerance);
-                            stats.tables += 1;
-                            stats.bytes += t.bytes() as u64;
-                            stats.nodes += t.len() as u64;
-                            stats.per_wavelength_evaluations += evals;
-                            tabs.push(Arc::new(t));
-                        }
-                        TermData::Table(tabs)
-                    }
+                    (TermHow::Table, SpectralFactor::OfScalar(f)) => TermData::Table(
+                        shape_values.iter().map(|v| xyz_table(f, v, plan, &mut stats)).collect(),
+                    ),
                     (TermHow::Quadrature { k, .. }, SpectralFactor::LambdaInside) => {
-                        let mut rules = Vec::new();
-                        for s in &plan.shapes {
-                            let shape = &scene.lights[s.lights[0]].shape.spectrum;
-                            let r = if *k >= N_1NM {
-                                QuadratureRule::grid(1, observer, shape).map_err(input)?
-                            } else {
-                                QuadratureRule::build(*k, observer, shape).map_err(input)?
-                            };
-                            stats.tables += 1;
-                            stats.nodes += r.nodes.len() as u64;
-                            stats.bytes += 32 * r.nodes.len() as u64;
-                            let lanes = r.nodes.iter().map(|&l| l as f32).collect();
-                            rules.push((Arc::new(r), lanes));
-                        }
-                        TermData::Rule(rules)
+                        rules(*k, plan, scene, &mut stats)?
                     }
                     (how, _) => {
                         return Err(Error::Internal(format!(
@@ -137,38 +112,86 @@ impl Precomputed {
             }
             terms.push(mt);
         }
-        let mut ambient = Vec::new();
-        for (mi, m) in scene.materials.iter().enumerate() {
-            ambient.push(match (&scene.ambient, m.ambient_coefficient()) {
-                (Some(a), Some(ka)) if plan.materials[mi].ambient => {
-                    let la: Vec<f64> = (0..N_1NM).map(|i| a.radiance.eval(LAMBDA_MIN + i as f64)).collect();
-                    stats.tables += 1;
-                    stats.bytes += 24;
-                    stats.per_wavelength_evaluations += N_1NM as u64;
-                    Some(xyz_1nm(&ka, &la, observer))
-                }
-                _ => None,
-            });
-        }
-        let mut spikes = Vec::new();
-        for (mi, m) in scene.materials.iter().enumerate() {
-            let mut per_shape = vec![None; plan.shapes.len()];
-            if let (Some(dp), Some(f)) = (&plan.materials[mi].delta, m.brdf.specular_delta()) {
-                for &li in &dp.lights {
-                    let si = plan.light_shape[li];
-                    if per_shape[si].is_none() {
-                        let (t, evals) =
-                            XyzTable::build(&f, shape_values[si], observer, plan.table_tolerance);
-                        stats.tables += 1;
-                        stats.bytes += t.bytes() as u64;
-                        stats.nodes += t.len() as u64;
-                        stats.per_wavelength_evaluations += evals;
-                        per_shape[si] = Some(Arc::new(t));
-                    }
-                }
-            }
-            spikes.push(per_shape);
-        }
+        let ambient = ambient(plan, scene, &mut stats);
+        let spikes = spikes(plan, scene, &shape_values, &mut stats);
         Ok(Precomputed { terms, ambient, spikes, stats })
     }
+}
+
+/// The XYZ(x) table of `f` under the light shape `shape_1nm` (its cost into `stats`).
+fn xyz_table(
+    f: &Arc<dyn ScalarSpectral>,
+    shape_1nm: &[f64],
+    plan: &Plan,
+    stats: &mut Precompute,
+) -> Arc<XyzTable> {
+    let (t, evals) = XyzTable::build(f, shape_1nm, plan.observer, plan.table_tolerance);
+    stats.tables += 1;
+    stats.bytes += t.bytes() as u64;
+    stats.nodes += t.len() as u64;
+    stats.per_wavelength_evaluations += evals;
+    Arc::new(t)
+}
+
+/// A λ-inside term's K-node rule per light shape, with its nodes as f32 lanes (K ≥ the 1 nm
+/// count: the 1 nm grid).
+fn rules(k: usize, plan: &Plan, scene: &Scene, stats: &mut Precompute) -> Result<TermData, Error> {
+    let input = |e: InputError| Error::Input(e.in_file(scene.source.clone()));
+    let mut rules = Vec::new();
+    for s in &plan.shapes {
+        let shape = &scene.lights[s.lights[0]].shape.spectrum;
+        let r = if k >= N_1NM {
+            QuadratureRule::grid(1, plan.observer, shape).map_err(input)?
+        } else {
+            QuadratureRule::build(k, plan.observer, shape).map_err(input)?
+        };
+        stats.tables += 1;
+        stats.nodes += r.nodes.len() as u64;
+        stats.bytes += 32 * r.nodes.len() as u64;
+        let lanes = r.nodes.iter().map(|&l| l as f32).collect();
+        rules.push((Arc::new(r), lanes));
+    }
+    Ok(TermData::Rule(rules))
+}
+
+/// Per material, the XYZ of `k_a(λ) L_a(λ)` where the plan shades ambient light.
+fn ambient(plan: &Plan, scene: &Scene, stats: &mut Precompute) -> Vec<Option<DVec3>> {
+    let mut ambient = Vec::new();
+    for (mi, m) in scene.materials.iter().enumerate() {
+        ambient.push(match (&scene.ambient, m.ambient_coefficient()) {
+            (Some(a), Some(ka)) if plan.materials[mi].ambient => {
+                let la: Vec<f64> = (0..N_1NM).map(|i| a.radiance.eval(LAMBDA_MIN + i as f64)).collect();
+                stats.tables += 1;
+                stats.bytes += 24;
+                stats.per_wavelength_evaluations += N_1NM as u64;
+                Some(xyz_1nm(&ka, &la, plan.observer))
+            }
+            _ => None,
+        });
+    }
+    ambient
+}
+
+/// Per material and light shape, the XYZ(x) table of its mirror delta lobe ρ_s where the plan
+/// renders it under a light of that shape.
+fn spikes(
+    plan: &Plan,
+    scene: &Scene,
+    shape_values: &[&[f64]],
+    stats: &mut Precompute,
+) -> Vec<Vec<Option<Arc<XyzTable>>>> {
+    let mut spikes = Vec::new();
+    for (mi, m) in scene.materials.iter().enumerate() {
+        let mut per_shape = vec![None; plan.shapes.len()];
+        if let (Some(dp), Some(f)) = (&plan.materials[mi].delta, m.brdf.specular_delta()) {
+            for &li in &dp.lights {
+                let si = plan.light_shape[li];
+                if per_shape[si].is_none() {
+                    per_shape[si] = Some(xyz_table(&f, shape_values[si], plan, stats));
+                }
+            }
+        }
+        spikes.push(per_shape);
+    }
+    spikes
 }

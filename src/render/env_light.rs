@@ -32,7 +32,7 @@ use super::env_distribution::EnvDistribution;
 use super::estimator::{Estimator, Wavelengths};
 use super::spectral::Scratch;
 use super::stats::Counters;
-use crate::brdf::{ScalarSpectral, SpectralFactor};
+use crate::brdf::{Brdf, ScalarSpectral, SpectralFactor};
 use crate::colour::Observer;
 use crate::error::{Error, InputError};
 use crate::plan::env_basis::{BasisTables, MAX_BASIS, SpectralBasis};
@@ -194,33 +194,8 @@ impl EnvLight {
         let map = &self.map;
         let xyz = match (&self.shade, wl) {
             (EnvShade::Exact { terms, basis, .. }, _) => {
-                let mut c = [0.0f64; MAX_BASIS];
-                let c = match basis {
-                    Some(b) => {
-                        b.coefficients(&l, &mut c[..b.len()]);
-                        &c[..b.len()]
-                    }
-                    None => &c[..0],
-                };
-                let mut acc = DVec3::ZERO;
-                brdf.walk_terms(wi_l, wo_l, |t, _, w| match &terms[material][t] {
-                    EnvTerm::Texel(x) if w.geometric != 0.0 => {
-                        acc += self.corner_sum(x, &l) * (l.f * w.geometric as f64)
-                    }
-                    EnvTerm::Basis(tab) if w.geometric != 0.0 => {
-                        acc += tab.xyz(w.x, c) * (l.f * w.geometric as f64)
-                    }
-                    EnvTerm::Rule(rule, lanes) => {
-                        scratch.f.resize(lanes.len(), 0.0);
-                        brdf.eval_term_lanes(t, wi_l, wo_l, lanes, &mut scratch.f);
-                        counters.shading.per_wavelength_evaluations += lanes.len() as u64;
-                        for (j, f) in scratch.f.iter().enumerate() {
-                            acc += rule.weights[j] * (*f as f64 * map.spectrum(&l, rule.nodes[j]));
-                        }
-                    }
-                    _ => {}
-                });
-                acc
+                let f = BrdfAt { brdf, wi_l, wo_l };
+                self.exact_xyz(&terms[material], basis.as_deref(), &l, f, scratch, counters)
             }
             (EnvShade::Rule(rule, lanes), _) => {
                 scratch.f.resize(lanes.len(), 0.0);
@@ -259,6 +234,54 @@ impl EnvLight {
         };
         xyz * self.scale
     }
+}
+
+impl EnvLight {
+    /// `auto`'s XYZ of `f_r L` at the lookup `l` (before the light's scale): per declared term
+    /// of the material (`terms`), the texel sum, the basis tables (of `basis`) or the rule.
+    fn exact_xyz(
+        &self,
+        terms: &[EnvTerm],
+        basis: Option<&SpectralBasis>,
+        l: &EnvLookup,
+        BrdfAt { brdf, wi_l, wo_l }: BrdfAt,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> DVec3 {
+        let mut c = [0.0f64; MAX_BASIS];
+        let c = match basis {
+            Some(b) => {
+                b.coefficients(l, &mut c[..b.len()]);
+                &c[..b.len()]
+            }
+            None => &c[..0],
+        };
+        let mut acc = DVec3::ZERO;
+        brdf.walk_terms(wi_l, wo_l, |t, _, w| match &terms[t] {
+            EnvTerm::Texel(x) if w.geometric != 0.0 => {
+                acc += self.corner_sum(x, l) * (l.f * w.geometric as f64)
+            }
+            EnvTerm::Basis(tab) if w.geometric != 0.0 => acc += tab.xyz(w.x, c) * (l.f * w.geometric as f64),
+            EnvTerm::Rule(rule, lanes) => {
+                scratch.f.resize(lanes.len(), 0.0);
+                brdf.eval_term_lanes(t, wi_l, wo_l, lanes, &mut scratch.f);
+                counters.shading.per_wavelength_evaluations += lanes.len() as u64;
+                for (j, f) in scratch.f.iter().enumerate() {
+                    acc += rule.weights[j] * (*f as f64 * self.map.spectrum(l, rule.nodes[j]));
+                }
+            }
+            _ => {}
+        });
+        acc
+    }
+}
+
+/// A material's BRDF at one pair of directions (ω_i, ω_o) in the shading frame.
+#[derive(Clone, Copy)]
+struct BrdfAt<'a> {
+    brdf: &'a dyn Brdf,
+    wi_l: Vec3,
+    wo_l: Vec3,
 }
 
 impl EnvLight {
@@ -357,12 +380,7 @@ fn exact(
                 }
                 (TermHow::Table, SpectralFactor::OfScalar(f)) => {
                     let b = basis.as_ref().ok_or_else(|| Error::Internal("no basis".into()))?;
-                    let (t, evals) = BasisTables::build(f, b, shape, observer, plan.table_tolerance);
-                    stats.tables += b.len() as u64;
-                    stats.nodes += (t.nodes() * b.len()) as u64;
-                    stats.bytes += t.bytes() as u64;
-                    stats.per_wavelength_evaluations += evals;
-                    EnvTerm::Basis(t)
+                    EnvTerm::Basis(basis_tables(f, b, shape, plan, stats))
                 }
                 (TermHow::Quadrature { k, .. }, SpectralFactor::LambdaInside) => {
                     let r = if *k >= N_1NM {
@@ -392,15 +410,27 @@ fn exact(
         .iter()
         .map(|d| {
             let (d, b) = (d.as_ref()?, basis.as_ref()?);
-            let (t, evals) = BasisTables::build(d, b, shape, observer, plan.table_tolerance);
-            stats.tables += b.len() as u64;
-            stats.nodes += (t.nodes() * b.len()) as u64;
-            stats.bytes += t.bytes() as u64;
-            stats.per_wavelength_evaluations += evals;
-            Some(t)
+            Some(basis_tables(d, b, shape, plan, stats))
         })
         .collect();
     Ok(EnvShade::Exact { terms, basis, mirrors })
+}
+
+/// The XYZ(x) tables of the scalar spectral function `f` against each vector of `basis` (the
+/// map's light shape `shape`; their cost into `stats`).
+fn basis_tables(
+    f: &Arc<dyn ScalarSpectral>,
+    basis: &SpectralBasis,
+    shape: &[f64],
+    plan: &Plan,
+    stats: &mut Precompute,
+) -> BasisTables {
+    let (t, evals) = BasisTables::build(f, basis, shape, plan.observer, plan.table_tolerance);
+    stats.tables += basis.len() as u64;
+    stats.nodes += (t.nodes() * basis.len()) as u64;
+    stats.bytes += t.bytes() as u64;
+    stats.per_wavelength_evaluations += evals;
+    t
 }
 
 /// Per material, ρ_s of its mirror delta lobe where the plan renders one.

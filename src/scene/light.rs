@@ -220,6 +220,69 @@ pub enum LightUnit {
     RadianceScale(f64),
 }
 
+impl LightUnit {
+    /// The number the user gave.
+    fn value(self) -> f64 {
+        match self {
+            LightUnit::IntensityScale(v)
+            | LightUnit::PowerW(v)
+            | LightUnit::LuminousScale(v)
+            | LightUnit::IrradianceScale(v)
+            | LightUnit::RadianceScale(v) => v,
+        }
+    }
+
+    /// Whether a light of `kind` takes this unit (an error naming the units it takes).
+    fn check_for(self, kind: LightKind) -> Result<(), InputError> {
+        match (kind, self) {
+            (LightKind::Directional { .. }, LightUnit::IntensityScale(_) | LightUnit::PowerW(_)) => {
+                Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`"))
+            }
+            (LightKind::Point { .. }, LightUnit::IrradianceScale(_) | LightUnit::RadianceScale(_)) => {
+                Err(InputError::msg("a point light takes `intensity_scale`, `power_w` or `luminous_scale`"))
+            }
+            (LightKind::Directional { .. }, LightUnit::RadianceScale(_)) => {
+                Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`"))
+            }
+            (
+                LightKind::Area { .. } | LightKind::Mesh { .. },
+                LightUnit::IntensityScale(_) | LightUnit::IrradianceScale(_),
+            ) => Err(InputError::msg("an area light takes `radiance_scale`, `power_w` or `luminous_scale`")),
+            (
+                LightKind::Environment | LightKind::EnvMap,
+                LightUnit::IntensityScale(_) | LightUnit::IrradianceScale(_) | LightUnit::PowerW(_),
+            ) => Err(InputError::msg("an environment light takes `radiance_scale` or `luminous_scale`")),
+            _ => Ok(()),
+        }
+    }
+
+    /// The factor on the unit-luminance shape S_norm that this unit gives a light of `kind`
+    /// whose `spectrum` has luminance `y`.
+    fn scale(self, kind: LightKind, spectrum: &Spectrum, y: f64) -> f64 {
+        match self {
+            LightUnit::IntensityScale(s) | LightUnit::IrradianceScale(s) | LightUnit::RadianceScale(s) => {
+                s * y
+            }
+            LightUnit::LuminousScale(s) => s,
+            LightUnit::PowerW(phi) => {
+                let integral = integral_360_830(spectrum);
+                match kind {
+                    // Φ = π A ∫L dλ per emitting side (a Lambertian emitter's exitance is π L)
+                    LightKind::Area { shape, twosided } => {
+                        let sides = if twosided { 2.0 } else { 1.0 };
+                        phi * y / (sides * std::f64::consts::PI * shape.area() * integral)
+                    }
+                    LightKind::Mesh { twosided, area } => {
+                        let sides = if twosided { 2.0 } else { 1.0 };
+                        phi * y / (sides * std::f64::consts::PI * area * integral)
+                    }
+                    _ => phi * y / (4.0 * std::f64::consts::PI * integral),
+                }
+            }
+        }
+    }
+}
+
 /// A light: `scale × shape.spectrum(λ)` is I(λ) (point) or E⊥(λ) (directional).
 #[derive(Clone, Debug)]
 pub struct Light {
@@ -248,77 +311,18 @@ impl Light {
         unit: LightUnit,
         attenuation: Attenuation,
     ) -> Result<Light, InputError> {
-        let value = match unit {
-            LightUnit::IntensityScale(v)
-            | LightUnit::PowerW(v)
-            | LightUnit::LuminousScale(v)
-            | LightUnit::IrradianceScale(v)
-            | LightUnit::RadianceScale(v) => v,
-        };
+        let value = unit.value();
         if !(value >= 0.0) || !value.is_finite() {
             return Err(InputError::msg(format!("light strength {value} must be finite and ≥ 0")));
         }
-        match (kind, unit) {
-            (LightKind::Directional { .. }, LightUnit::IntensityScale(_) | LightUnit::PowerW(_)) => {
-                return Err(InputError::msg(
-                    "a directional light takes `irradiance_scale` or `luminous_scale`",
-                ));
-            }
-            (LightKind::Point { .. }, LightUnit::IrradianceScale(_) | LightUnit::RadianceScale(_)) => {
-                return Err(InputError::msg(
-                    "a point light takes `intensity_scale`, `power_w` or `luminous_scale`",
-                ));
-            }
-            (LightKind::Directional { .. }, LightUnit::RadianceScale(_)) => {
-                return Err(InputError::msg(
-                    "a directional light takes `irradiance_scale` or `luminous_scale`",
-                ));
-            }
-            (
-                LightKind::Area { .. } | LightKind::Mesh { .. },
-                LightUnit::IntensityScale(_) | LightUnit::IrradianceScale(_),
-            ) => {
-                return Err(InputError::msg(
-                    "an area light takes `radiance_scale`, `power_w` or `luminous_scale`",
-                ));
-            }
-            (
-                LightKind::Environment | LightKind::EnvMap,
-                LightUnit::IntensityScale(_) | LightUnit::IrradianceScale(_) | LightUnit::PowerW(_),
-            ) => {
-                return Err(InputError::msg(
-                    "an environment light takes `radiance_scale` or `luminous_scale`",
-                ));
-            }
-            _ => {}
-        }
+        unit.check_for(kind)?;
         if let LightKind::Directional { direction } = kind
             && !(direction.length() > 0.0 && direction.is_finite())
         {
             return Err(InputError::msg("a directional light needs a non-zero finite `direction`"));
         }
         let (shape, y) = LightShape::new(name, spectrum)?;
-        let scale = match unit {
-            LightUnit::IntensityScale(s) | LightUnit::IrradianceScale(s) | LightUnit::RadianceScale(s) => {
-                s * y
-            }
-            LightUnit::LuminousScale(s) => s,
-            LightUnit::PowerW(phi) => {
-                let integral = integral_360_830(spectrum);
-                match kind {
-                    // Φ = π A ∫L dλ per emitting side (a Lambertian emitter's exitance is π L)
-                    LightKind::Area { shape, twosided } => {
-                        let sides = if twosided { 2.0 } else { 1.0 };
-                        phi * y / (sides * std::f64::consts::PI * shape.area() * integral)
-                    }
-                    LightKind::Mesh { twosided, area } => {
-                        let sides = if twosided { 2.0 } else { 1.0 };
-                        phi * y / (sides * std::f64::consts::PI * area * integral)
-                    }
-                    _ => phi * y / (4.0 * std::f64::consts::PI * integral),
-                }
-            }
-        };
+        let scale = unit.scale(kind, spectrum, y);
         if !scale.is_finite() {
             return Err(InputError::msg(format!(
                 "light strength {value:e} overflows with this spectrum (its scale is {scale:e}); lower it"

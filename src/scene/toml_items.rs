@@ -345,6 +345,34 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
             "`file` is for area lights (`shape = \"mesh\"`) and environment maps (`type = \"envmap\"`)",
         );
     }
+    let unit = light_unit(at, l)?;
+    if matches!(t.kind.get_ref().as_str(), "area" | "environment") {
+        return super::toml_emitters::light(at, l, &name, &s, unit);
+    }
+    super::toml_emitters::reject_area_fields(at, t)?;
+    let kind = point_or_directional(at, l)?;
+    let attenuation = match &t.attenuation {
+        None => Attenuation::InverseSquare,
+        Some(a) => attenuation(at, a)?,
+    };
+    if let (LightKind::Directional { .. }, Some(a)) = (kind, &t.attenuation) {
+        return at.err(a.span(), "a directional light has no distance fall-off (remove `attenuation`)");
+    }
+    let light = Light::new(kind, &name, &s, unit, attenuation).map_err(at.locate(l.span()))?;
+    match &t.radius_m {
+        None => Ok(light),
+        Some(r) => {
+            if matches!(kind, LightKind::Directional { .. }) {
+                return at.err(r.span(), "`radius_m` is for point lights");
+            }
+            light.with_radius(*r.get_ref()).map_err(at.locate(r.span()))
+        }
+    }
+}
+
+/// A light's strength: exactly one of its unit keys, finite and ≥ 0.
+fn light_unit(at: &At, l: &Spanned<LightToml>) -> Result<LightUnit, InputError> {
+    let t = l.get_ref();
     let units: Vec<(&str, &Spanned<f64>)> = [
         ("intensity_scale", &t.intensity_scale),
         ("power_w", &t.power_w),
@@ -362,18 +390,19 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
     if v < 0.0 {
         return at.err(value.span(), format!("`{unit_name}` must be ≥ 0, found {v}"));
     }
-    let unit = match *unit_name {
+    Ok(match *unit_name {
         "intensity_scale" => LightUnit::IntensityScale(v),
         "power_w" => LightUnit::PowerW(v),
         "luminous_scale" => LightUnit::LuminousScale(v),
         "radiance_scale" => LightUnit::RadianceScale(v),
         _ => LightUnit::IrradianceScale(v),
-    };
-    if matches!(t.kind.get_ref().as_str(), "area" | "environment") {
-        return super::toml_emitters::light(at, l, &name, &s, unit);
-    }
-    super::toml_emitters::reject_area_fields(at, t)?;
-    let kind = match t.kind.get_ref().as_str() {
+    })
+}
+
+/// Where a point or a directional light is (`type` neither: an error).
+fn point_or_directional(at: &At, l: &Spanned<LightToml>) -> Result<LightKind, InputError> {
+    let t = l.get_ref();
+    Ok(match t.kind.get_ref().as_str() {
         "point" => {
             if let Some(d) = &t.direction {
                 return at.err(d.span(), "`direction` is for directional lights");
@@ -397,24 +426,7 @@ fn light(at: &At, l: &Spanned<LightToml>, ctx: &mut SpectrumContext) -> Result<L
             )
             .with_hint(did_you_mean(other, &["point", "directional", "area", "environment", "envmap"])));
         }
-    };
-    let attenuation = match &t.attenuation {
-        None => Attenuation::InverseSquare,
-        Some(a) => attenuation(at, a)?,
-    };
-    if let (LightKind::Directional { .. }, Some(a)) = (kind, &t.attenuation) {
-        return at.err(a.span(), "a directional light has no distance fall-off (remove `attenuation`)");
-    }
-    let light = Light::new(kind, &name, &s, unit, attenuation).map_err(at.locate(l.span()))?;
-    match &t.radius_m {
-        None => Ok(light),
-        Some(r) => {
-            if matches!(kind, LightKind::Directional { .. }) {
-                return at.err(r.span(), "`radius_m` is for point lights");
-            }
-            light.with_radius(*r.get_ref()).map_err(at.locate(r.span()))
-        }
-    }
+    })
 }
 
 fn attenuation(at: &At, a: &Spanned<Value>) -> Result<Attenuation, InputError> {

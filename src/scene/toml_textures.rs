@@ -16,6 +16,8 @@ use super::toml_format::Value;
 use super::toml_items::{At, spectrum};
 use crate::brdf::{ParamKind, ParamSpec};
 use crate::error::{InputError, did_you_mean};
+use crate::spectrum::Spectrum;
+use crate::texture::values::TexelRgb;
 use crate::texture::{
     FilterMode, Pyramid, TexelValues, Texture, TextureKind, TexturedParam, UvTransform, WrapMode, image_file,
 };
@@ -35,72 +37,125 @@ pub(super) fn textured_param(
     ctx: &mut SpectrumContext,
 ) -> Result<TexturedParam, InputError> {
     let Value::Table(t) = v.get_ref() else { unreachable!("is_texture checked a table") };
-    let err = |msg: String| at.err::<TexturedParam>(v.span(), format!("`{}`: {msg}", spec.name));
+    let tt = TextureTable { at, spec, v, t };
     for k in t.keys() {
         if !KEYS.contains(&k.as_str()) {
-            return err(format!("a texture has no key `{k}`"))
+            return tt
+                .err::<TexturedParam>(format!("a texture has no key `{k}`"))
                 .map_err(|e| e.with_hint(did_you_mean(k, KEYS)));
         }
     }
     let scalar = match spec.kind {
         ParamKind::Float => true,
         ParamKind::Spectrum => false,
-        _ => return err("only spectra and numbers take a texture".into()),
-    };
-    let text = |key: &str| -> Result<Option<&str>, InputError> {
-        match t.get(key) {
-            None => Ok(None),
-            Some(Value::String(s)) => Ok(Some(s.as_str())),
-            Some(_) => at.err(v.span(), format!("`{}`: texture `{key}` must be a string", spec.name)),
-        }
-    };
-    let number = |key: &str, default: f64| -> Result<f64, InputError> {
-        match t.get(key) {
-            None => Ok(default),
-            Some(x) => match x.as_float().or_else(|| x.as_integer().map(|i| i as f64)) {
-                Some(f) if f.is_finite() => Ok(f),
-                _ => at.err(v.span(), format!("`{}`: texture `{key}` must be a finite number", spec.name)),
-            },
-        }
+        _ => return tt.err("only spectra and numbers take a texture".into()),
     };
     let is_image = t.contains_key("texture");
     if is_image == t.contains_key("checkerboard") {
-        return err("give exactly one of `texture = \"FILE\"` and `checkerboard = { … }`".into());
+        return tt.err("give exactly one of `texture = \"FILE\"` and `checkerboard = { … }`".into());
     }
-    let filter = match text("filter")? {
-        None => FilterMode::Trilinear,
-        Some(s) => match FilterMode::parse(s) {
-            Some(f) => f,
-            None => {
-                return err(format!("unknown texture filter `{s}`"))
-                    .map_err(|e| e.with_hint("use nearest, bilinear or trilinear"));
-            }
-        },
-    };
-    let wrap = match text("wrap")? {
-        None => WrapMode::Repeat,
-        Some(s) => match WrapMode::parse(s) {
-            Some(w) => w,
-            None => {
-                return err(format!("unknown texture wrap `{s}`"))
-                    .map_err(|e| e.with_hint("use repeat, mirror or clamp"));
-            }
-        },
-    };
+    let (filter, wrap) = (tt.filter()?, tt.wrap()?);
     let to_uv = match t.get("to_uv") {
         None => UvTransform::IDENTITY,
         Some(u) => uv_table(at, v.span(), u, &format!("`{}`: `to_uv`", spec.name))?,
     };
-    let (scale, offset) = (number("scale", 1.0)?, number("offset", 0.0)?);
+    let map = Scalar { scale: tt.number("scale", 1.0)?, offset: tt.number("offset", 0.0)? };
     if !scalar && (t.contains_key("scale") || t.contains_key("offset")) {
-        return err("`scale` and `offset` map scalar textures; a reflectance texture takes neither".into());
+        return tt
+            .err("`scale` and `offset` map scalar textures; a reflectance texture takes neither".into());
     }
-    let (kind, values, rgb) = if is_image {
-        let Some(file) = text("texture")? else { unreachable!() };
-        let raw = match t.get("raw") {
-            None => scalar,
+    let scalar = scalar.then_some(map);
+    let (kind, values, rgb) =
+        if is_image { tt.image(scalar, filter, ctx)? } else { tt.checkerboard(scalar, ctx)? };
+    let texture = Texture { kind, to_uv, filter, wrap };
+    Ok(TexturedParam { name: spec.name, texture: Arc::new(texture), values: Arc::new(values), rgb })
+}
+
+/// A scalar texture's map of its texels: `offset + scale × texel`.
+#[derive(Clone, Copy)]
+struct Scalar {
+    scale: f64,
+    offset: f64,
+}
+
+/// What a texture table describes: its kind, its per-texel values and, for a spectral image, its
+/// texels' RGB.
+type TextureParts = (TextureKind, TexelValues, Option<TexelRgb>);
+
+/// The table `t` of a textured parameter (`v`, of `spec`), read with located messages.
+struct TextureTable<'a> {
+    at: &'a At<'a>,
+    spec: &'a ParamSpec,
+    v: &'a Spanned<Value>,
+    t: &'a toml::Table,
+}
+
+impl<'a> TextureTable<'a> {
+    /// An error at the parameter, naming it.
+    fn err<T>(&self, msg: String) -> Result<T, InputError> {
+        self.at.err(self.v.span(), format!("`{}`: {msg}", self.spec.name))
+    }
+
+    /// The string under `key`, if given.
+    fn text(&self, key: &str) -> Result<Option<&'a str>, InputError> {
+        match self.t.get(key) {
+            None => Ok(None),
+            Some(Value::String(s)) => Ok(Some(s.as_str())),
+            Some(_) => self.err(format!("texture `{key}` must be a string")),
+        }
+    }
+
+    /// The finite number under `key` (`default` when not given).
+    fn number(&self, key: &str, default: f64) -> Result<f64, InputError> {
+        match self.t.get(key) {
+            None => Ok(default),
+            Some(x) => match x.as_float().or_else(|| x.as_integer().map(|i| i as f64)) {
+                Some(f) if f.is_finite() => Ok(f),
+                _ => self.err(format!("texture `{key}` must be a finite number")),
+            },
+        }
+    }
+
+    /// `filter` (default trilinear).
+    fn filter(&self) -> Result<FilterMode, InputError> {
+        match self.text("filter")? {
+            None => Ok(FilterMode::Trilinear),
+            Some(s) => match FilterMode::parse(s) {
+                Some(f) => Ok(f),
+                None => self
+                    .err(format!("unknown texture filter `{s}`"))
+                    .map_err(|e| e.with_hint("use nearest, bilinear or trilinear")),
+            },
+        }
+    }
+
+    /// `wrap` (default repeat).
+    fn wrap(&self) -> Result<WrapMode, InputError> {
+        match self.text("wrap")? {
+            None => Ok(WrapMode::Repeat),
+            Some(s) => match WrapMode::parse(s) {
+                Some(w) => Ok(w),
+                None => self
+                    .err(format!("unknown texture wrap `{s}`"))
+                    .map_err(|e| e.with_hint("use repeat, mirror or clamp")),
+            },
+        }
+    }
+
+    /// `texture = "FILE"`: the image, its MIP pyramid and its texels (scalars through `scalar`,
+    /// else spectra by Jakob–Hanika upsampling).
+    fn image(
+        &self,
+        scalar: Option<Scalar>,
+        filter: FilterMode,
+        ctx: &SpectrumContext,
+    ) -> Result<TextureParts, InputError> {
+        let (at, spec, v) = (self.at, self.spec, self.v);
+        let Some(file) = self.text("texture")? else { unreachable!() };
+        let raw = match self.t.get("raw") {
+            None => scalar.is_some(),
             Some(Value::Boolean(b)) => *b,
-            Some(_) => return err("texture `raw` must be true or false".into()),
+            Some(_) => return self.err("texture `raw` must be true or false".into()),
         };
         let path = super::spectrum_spec::resolve(&ctx.base_dir, file);
         let fix = |e: InputError| {
@@ -108,50 +163,58 @@ pub(super) fn textured_param(
         };
         let img = image_file::load(&path, raw).map_err(fix)?;
         let pyramid = Pyramid::new(img.width, img.height, filter == FilterMode::Trilinear);
-        let (values, rgb) = if scalar {
-            (TexelValues::scalars(&img, &pyramid, scale, offset), None)
-        } else {
-            let (v, rgb) = TexelValues::spectra(&img, &pyramid)
-                .map_err(|e| InputError { message: format!("texture `{file}`: {}", e.message), ..e })
-                .map_err(fix)?;
-            (v, Some(rgb))
+        let (values, rgb) = match scalar {
+            Some(Scalar { scale, offset }) => (TexelValues::scalars(&img, &pyramid, scale, offset), None),
+            None => {
+                let (v, rgb) = TexelValues::spectra(&img, &pyramid)
+                    .map_err(|e| InputError { message: format!("texture `{file}`: {}", e.message), ..e })
+                    .map_err(fix)?;
+                (v, Some(rgb))
+            }
         };
-        (TextureKind::Image { file: file.to_string(), pyramid }, values, rgb)
-    } else {
-        if t.contains_key("raw") {
-            return err("`raw` applies to image textures".into());
+        Ok((TextureKind::Image { file: file.to_string(), pyramid }, values, rgb))
+    }
+
+    /// `checkerboard = { color0, color1 }` (Mitsuba 3's defaults 0.4 and 0.2): two texels.
+    fn checkerboard(
+        &self,
+        scalar: Option<Scalar>,
+        ctx: &mut SpectrumContext,
+    ) -> Result<TextureParts, InputError> {
+        if self.t.contains_key("raw") {
+            return self.err("`raw` applies to image textures".into());
         }
-        let Some(Value::Table(c)) = t.get("checkerboard") else {
-            return err("`checkerboard` must be a table `{ color0 = …, color1 = … }`".into());
+        let Some(Value::Table(c)) = self.t.get("checkerboard") else {
+            return self.err("`checkerboard` must be a table `{ color0 = …, color1 = … }`".into());
         };
-        let colour = |key: &str,
-                      ctx: &mut SpectrumContext,
-                      default: f64|
-         -> Result<crate::spectrum::Spectrum, InputError> {
+        let colour = |key: &str, ctx: &mut SpectrumContext, default: f64| -> Result<Spectrum, InputError> {
             match c.get(key) {
-                None => Ok(crate::spectrum::Spectrum::Constant(default)),
-                Some(x) => spectrum(at, &Spanned::new(v.span(), x.clone()), ctx).map(|s| s.0),
+                None => Ok(Spectrum::Constant(default)),
+                Some(x) => spectrum(self.at, &Spanned::new(self.v.span(), x.clone()), ctx).map(|s| s.0),
             }
         };
         if let Some(k) = c.keys().find(|k| *k != "color0" && *k != "color1") {
-            return err(format!("a checkerboard has no key `{k}`"))
+            return self
+                .err(format!("a checkerboard has no key `{k}`"))
                 .map_err(|e| e.with_hint("use color0 and color1"));
         }
         // Mitsuba 3's defaults: color0 = 0.4, color1 = 0.2
         let (c0, c1) = (colour("color0", ctx, 0.4)?, colour("color1", ctx, 0.2)?);
-        let values = if scalar {
-            let num = |s: &crate::spectrum::Spectrum| s.as_constant().map(|x| offset + scale * x);
-            match (num(&c0), num(&c1)) {
-                (Some(a), Some(b)) => TexelValues::Scalars(vec![a, b]),
-                _ => return err("a scalar checkerboard takes numbers for `color0` and `color1`".into()),
+        let values = match scalar {
+            Some(Scalar { scale, offset }) => {
+                let num = |s: &Spectrum| s.as_constant().map(|x| offset + scale * x);
+                match (num(&c0), num(&c1)) {
+                    (Some(a), Some(b)) => TexelValues::Scalars(vec![a, b]),
+                    _ => {
+                        return self
+                            .err("a scalar checkerboard takes numbers for `color0` and `color1`".into());
+                    }
+                }
             }
-        } else {
-            TexelValues::Spectra(vec![c0, c1])
+            None => TexelValues::Spectra(vec![c0, c1]),
         };
-        (TextureKind::Checkerboard, values, None)
-    };
-    let texture = Texture { kind, to_uv, filter, wrap };
-    Ok(TexturedParam { name: spec.name, texture: Arc::new(texture), values: Arc::new(values), rgb })
+        Ok((TextureKind::Checkerboard, values, None))
+    }
 }
 
 /// `{ scale = [su, sv] | s, rotate = degrees, offset = [du, dv] }`: scale, then rotate, then

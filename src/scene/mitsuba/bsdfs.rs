@@ -115,70 +115,12 @@ pub fn material(
     let mut o = Obj::new(doc, idx);
     let name = o.node.id.clone().unwrap_or_else(|| format!("{} at line {}", o.plugin(), o.loc().line));
     if o.plugin() == "twosided" {
-        let inner = o.children("bsdf");
-        let b = match inner.as_slice() {
-            [(_, b)] => *b,
-            [(_, a), (_, b)] if a == b => *a,
-            [] => return Err(o.err("needs a nested one-sided BSDF")),
-            _ => return Err(o.err("two different BSDFs for the two sides are not supported")),
-        };
-        if doc.nodes[b].plugin == "twosided" {
-            return Err(o.err("a twosided BSDF inside a twosided BSDF"));
-        }
-        o.finish()?;
-        let mut m = material(doc, b, notes, tables)?;
-        m.twosided = true;
-        m.name = name;
-        return Ok(m);
+        return twosided(doc, o, name, notes, tables);
     }
     let mut tex = Vec::new();
     let (model, given) = match o.plugin() {
-        "diffuse" => {
-            let key =
-                if o.node.v1 && o.has("diffuse_reflectance") { "diffuse_reflectance" } else { "reflectance" };
-            let mut g = Vec::new();
-            if !take_texture(&mut o, key, "albedo", Kind::Reflectance, &mut g, &mut tex)? {
-                let r = spectra::read(&mut o, key, Role::Reflectance)?;
-                let rho = r.map_or(Spectrum::Constant(0.5), |r| r.spectrum);
-                g.push(("albedo".to_string(), ParamValue::Spectrum(rho)));
-            }
-            ("lambert", g)
-        }
-        "roughconductor" => {
-            let mut g = vec![
-                ("preset".to_string(), ParamValue::Text("mitsuba".into())),
-                ("fresnel".to_string(), ParamValue::Text("conductor".into())),
-            ];
-            let d = o.choice("distribution", &["beckmann", "ggx"], "beckmann")?;
-            g.push(("distribution".into(), ParamValue::Text(d.into())));
-            let what = Obj::new(doc, idx).what();
-            let textured = take_texture(&mut o, "alpha", "alpha", ALPHA, &mut g, &mut tex)?;
-            let mut floor = |key: &str, a: Option<f64>| a.map(|a| mitsuba_alpha(a, &what, key, notes));
-            let alpha = if textured { None } else { floor("alpha", spectra::read_scalar(&mut o, "alpha")?) };
-            let au = floor("alpha_u", spectra::read_scalar(&mut o, "alpha_u")?);
-            let av = floor("alpha_v", spectra::read_scalar(&mut o, "alpha_v")?);
-            match (alpha, au, av) {
-                (_, None, None) if textured => {}
-                (a, None, None) => g.push(("alpha".into(), ParamValue::Float(a.unwrap_or(0.1)))),
-                (None, Some(u), Some(v)) => {
-                    g.push(("alpha_u".into(), ParamValue::Float(u)));
-                    g.push(("alpha_v".into(), ParamValue::Float(v)));
-                }
-                (Some(_), _, _) => {
-                    return Err(o.err("give either `alpha` or `alpha_u` + `alpha_v`, not both"));
-                }
-                _ if textured => {
-                    return Err(o.err("give either `alpha` or `alpha_u` + `alpha_v`, not both"));
-                }
-                _ => return Err(o.err("`alpha_u` and `alpha_v` must both be given")),
-            }
-            g.push(("metal".into(), ParamValue::Metal(conductor_ior(&mut o, tables)?)));
-            if let Some(s) = specular_factor(&mut o)? {
-                g.push(("s".into(), ParamValue::Float(s)));
-            }
-            o.ignore(&["sample_visible"]);
-            ("cook-torrance", g)
-        }
+        "diffuse" => ("lambert", diffuse(&mut o, &mut tex)?),
+        "roughconductor" => ("cook-torrance", rough_conductor(&mut o, notes, tables, &mut tex)?),
         "conductor" => {
             let ior = conductor_ior(&mut o, tables)?;
             let _ = specular_factor(&mut o)?;
@@ -191,40 +133,8 @@ pub fn material(
             ));
             return build(name, "smooth-conductor", vec![("metal".into(), ParamValue::Metal(ior))]);
         }
-        "plastic" | "roughplastic" => {
-            let model = if o.plugin() == "plastic" { "plastic" } else { "roughplastic" };
-            let mut g = Vec::new();
-            if model == "roughplastic" {
-                let d = o.choice("distribution", &["beckmann", "ggx"], "beckmann")?;
-                g.push(("distribution".to_string(), ParamValue::Text(d.into())));
-                if !take_texture(&mut o, "alpha", "alpha", ALPHA, &mut g, &mut tex)?
-                    && let Some(a) = spectra::read_scalar(&mut o, "alpha")?
-                {
-                    let a = mitsuba_alpha(a, &Obj::new(doc, idx).what(), "alpha", notes);
-                    g.push(("alpha".into(), ParamValue::Float(a)));
-                }
-                for aniso in ["alpha_u", "alpha_v"] {
-                    if let Some(p) = o.prop(aniso) {
-                        return Err(o.err_at(p, "Mitsuba's roughplastic is isotropic: use `alpha`"));
-                    }
-                }
-                o.ignore(&["sample_visible"]);
-            }
-            for (key, default) in [("int_ior", "polypropylene"), ("ext_ior", "air")] {
-                g.push((key.to_string(), ParamValue::Float(ior(&mut o, key, default)?)));
-            }
-            let key = "diffuse_reflectance";
-            if !take_texture(&mut o, key, key, Kind::Reflectance, &mut g, &mut tex)?
-                && let Some(r) = spectra::read(&mut o, key, Role::Reflectance)?
-            {
-                g.push((key.into(), ParamValue::Spectrum(r.spectrum)));
-            }
-            if let Some(s) = specular_factor(&mut o)? {
-                g.push(("specular_reflectance".into(), ParamValue::Spectrum(Spectrum::Constant(s))));
-            }
-            g.push(("nonlinear".into(), ParamValue::Bool(o.bool("nonlinear", false)?)));
-            (model, g)
-        }
+        "plastic" => ("plastic", plastic(&mut o, false, notes, &mut tex)?),
+        "roughplastic" => ("roughplastic", plastic(&mut o, true, notes, &mut tex)?),
         other => {
             return Err(o.err(format!("BSDF `{other}` is not supported")).with_hint(
                 "prism reads diffuse, roughconductor, conductor, plastic, roughplastic and twosided",
@@ -238,6 +148,125 @@ pub fn material(
         err.hint = e.hint;
         err
     })
+}
+
+/// `twosided` (object `o`, named `name`): its one nested BSDF, reflecting on both sides.
+fn twosided(
+    doc: &Doc,
+    mut o: Obj,
+    name: String,
+    notes: &mut Notes,
+    tables: &mut Vec<String>,
+) -> Result<Material, InputError> {
+    let inner = o.children("bsdf");
+    let b = match inner.as_slice() {
+        [(_, b)] => *b,
+        [(_, a), (_, b)] if a == b => *a,
+        [] => return Err(o.err("needs a nested one-sided BSDF")),
+        _ => return Err(o.err("two different BSDFs for the two sides are not supported")),
+    };
+    if doc.nodes[b].plugin == "twosided" {
+        return Err(o.err("a twosided BSDF inside a twosided BSDF"));
+    }
+    o.finish()?;
+    let mut m = material(doc, b, notes, tables)?;
+    m.twosided = true;
+    m.name = name;
+    Ok(m)
+}
+
+/// `diffuse` → `lambert`'s parameters (`reflectance`, default 0.5; a texture joins `tex`).
+fn diffuse(o: &mut Obj, tex: &mut Vec<TexturedParam>) -> Result<Vec<(String, ParamValue)>, InputError> {
+    let key = if o.node.v1 && o.has("diffuse_reflectance") { "diffuse_reflectance" } else { "reflectance" };
+    let mut g = Vec::new();
+    if !take_texture(o, key, "albedo", Kind::Reflectance, &mut g, tex)? {
+        let r = spectra::read(o, key, Role::Reflectance)?;
+        let rho = r.map_or(Spectrum::Constant(0.5), |r| r.spectrum);
+        g.push(("albedo".to_string(), ParamValue::Spectrum(rho)));
+    }
+    Ok(g)
+}
+
+/// `roughconductor` → `cook-torrance`'s parameters (module doc).
+fn rough_conductor(
+    o: &mut Obj,
+    notes: &mut Notes,
+    tables: &mut Vec<String>,
+    tex: &mut Vec<TexturedParam>,
+) -> Result<Vec<(String, ParamValue)>, InputError> {
+    let mut g = vec![
+        ("preset".to_string(), ParamValue::Text("mitsuba".into())),
+        ("fresnel".to_string(), ParamValue::Text("conductor".into())),
+    ];
+    let d = o.choice("distribution", &["beckmann", "ggx"], "beckmann")?;
+    g.push(("distribution".into(), ParamValue::Text(d.into())));
+    let what = o.what();
+    let textured = take_texture(o, "alpha", "alpha", ALPHA, &mut g, tex)?;
+    let mut floor = |key: &str, a: Option<f64>| a.map(|a| mitsuba_alpha(a, &what, key, notes));
+    let alpha = if textured { None } else { floor("alpha", spectra::read_scalar(o, "alpha")?) };
+    let au = floor("alpha_u", spectra::read_scalar(o, "alpha_u")?);
+    let av = floor("alpha_v", spectra::read_scalar(o, "alpha_v")?);
+    match (alpha, au, av) {
+        (_, None, None) if textured => {}
+        (a, None, None) => g.push(("alpha".into(), ParamValue::Float(a.unwrap_or(0.1)))),
+        (None, Some(u), Some(v)) => {
+            g.push(("alpha_u".into(), ParamValue::Float(u)));
+            g.push(("alpha_v".into(), ParamValue::Float(v)));
+        }
+        (Some(_), _, _) => {
+            return Err(o.err("give either `alpha` or `alpha_u` + `alpha_v`, not both"));
+        }
+        _ if textured => {
+            return Err(o.err("give either `alpha` or `alpha_u` + `alpha_v`, not both"));
+        }
+        _ => return Err(o.err("`alpha_u` and `alpha_v` must both be given")),
+    }
+    g.push(("metal".into(), ParamValue::Metal(conductor_ior(o, tables)?)));
+    if let Some(s) = specular_factor(o)? {
+        g.push(("s".into(), ParamValue::Float(s)));
+    }
+    o.ignore(&["sample_visible"]);
+    Ok(g)
+}
+
+/// `plastic` or (`rough`) `roughplastic` → the parameters of prism's model of the same name.
+fn plastic(
+    o: &mut Obj,
+    rough: bool,
+    notes: &mut Notes,
+    tex: &mut Vec<TexturedParam>,
+) -> Result<Vec<(String, ParamValue)>, InputError> {
+    let mut g = Vec::new();
+    if rough {
+        let d = o.choice("distribution", &["beckmann", "ggx"], "beckmann")?;
+        g.push(("distribution".to_string(), ParamValue::Text(d.into())));
+        if !take_texture(o, "alpha", "alpha", ALPHA, &mut g, tex)?
+            && let Some(a) = spectra::read_scalar(o, "alpha")?
+        {
+            let a = mitsuba_alpha(a, &o.what(), "alpha", notes);
+            g.push(("alpha".into(), ParamValue::Float(a)));
+        }
+        for aniso in ["alpha_u", "alpha_v"] {
+            if let Some(p) = o.prop(aniso) {
+                return Err(o.err_at(p, "Mitsuba's roughplastic is isotropic: use `alpha`"));
+            }
+        }
+        o.ignore(&["sample_visible"]);
+    }
+    for (key, default) in [("int_ior", "polypropylene"), ("ext_ior", "air")] {
+        g.push((key.to_string(), ParamValue::Float(ior(o, key, default)?)));
+    }
+    let key = "diffuse_reflectance";
+    if !take_texture(o, key, key, Kind::Reflectance, &mut g, tex)?
+        && let Some(r) = spectra::read(o, key, Role::Reflectance)?
+    {
+        g.push((key.into(), ParamValue::Spectrum(r.spectrum)));
+    }
+    if let Some(s) = specular_factor(o)? {
+        g.push(("specular_reflectance".into(), ParamValue::Spectrum(Spectrum::Constant(s))));
+    }
+    g.push(("nonlinear".into(), ParamValue::Bool(o.bool("nonlinear", false)?)));
+    Ok(g)
 }
 
 /// `specular_reflectance`: only a constant in [0, 1] (the lobe's weight) is supported.

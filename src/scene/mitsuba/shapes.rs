@@ -83,46 +83,11 @@ pub fn shape(
     let flip_normals = o.bool("flip_normals", false)?;
     o.ignore(IGNORE_SHAPE);
     let shape = match o.plugin() {
-        "sphere" => {
-            let center = o.vec3_opt("center")?.unwrap_or(DVec3::ZERO);
-            let radius = o.float("radius", 1.0)?;
-            if !(radius > 0.0) {
-                return Err(o.err(format!("radius = {radius} must be positive")));
-            }
-            let (sx, sy, sz) = (
-                to_world.transform_vector3(DVec3::X).length(),
-                to_world.transform_vector3(DVec3::Y).length(),
-                to_world.transform_vector3(DVec3::Z).length(),
-            );
-            if (sx - sy).abs() > 1e-6 * sx || (sx - sz).abs() > 1e-6 * sx {
-                return Err(o.err("a sphere's to_world must scale uniformly (Mitsuba ignores non-uniform scale with a warning; prism refuses it)"));
-            }
-            ShapeDesc::Sphere { center, radius }
-        }
+        "sphere" => sphere(&mut o, to_world)?,
         "rectangle" => ShapeDesc::Rectangle,
         "disk" => ShapeDesc::Disk,
         "cube" => ShapeDesc::Cube,
-        "obj" | "ply" => {
-            let Some((file, loc)) = o.string_opt("filename")? else {
-                return Err(o.err("needs a <string name=\"filename\">"));
-            };
-            let path = doc.resolve(&o.node.dir, file);
-            if !path.is_file() {
-                return Err(loc.err(format!("{}: mesh file `{}` not found", o.what(), path.display())));
-            }
-            // Mitsuba: face normals on request, else the file's, else angle-weighted smooth ones
-            let normals =
-                if o.bool("face_normals", false)? { MeshNormals::Face } else { MeshNormals::Smooth };
-            if normals == MeshNormals::Smooth && !has_vertex_normals(&path) {
-                notes.push(format!(
-                    "{}: `{}` has no vertex normals; smooth angle-weighted normals are computed as Mitsuba does \
-                     (Thürmer & Wüthrich 1998)",
-                    o.what(),
-                    path.display()
-                ));
-            }
-            ShapeDesc::MeshFile { path, normals }
-        }
+        "obj" | "ply" => mesh_file(&mut o, notes)?,
         other => {
             return Err(o
                 .err(format!("shape `{other}` is not supported"))
@@ -152,6 +117,46 @@ pub fn shape(
         flip_normals,
         uv_transform: Default::default(),
     }))
+}
+
+/// `sphere`: `center` (default the origin), `radius` (default 1) under a uniform `to_world`.
+fn sphere(o: &mut Obj, to_world: DMat4) -> Result<ShapeDesc, InputError> {
+    let center = o.vec3_opt("center")?.unwrap_or(DVec3::ZERO);
+    let radius = o.float("radius", 1.0)?;
+    if !(radius > 0.0) {
+        return Err(o.err(format!("radius = {radius} must be positive")));
+    }
+    let (sx, sy, sz) = (
+        to_world.transform_vector3(DVec3::X).length(),
+        to_world.transform_vector3(DVec3::Y).length(),
+        to_world.transform_vector3(DVec3::Z).length(),
+    );
+    if (sx - sy).abs() > 1e-6 * sx || (sx - sz).abs() > 1e-6 * sx {
+        return Err(o.err("a sphere's to_world must scale uniformly (Mitsuba ignores non-uniform scale with a warning; prism refuses it)"));
+    }
+    Ok(ShapeDesc::Sphere { center, radius })
+}
+
+/// `obj` / `ply`: the mesh file and how its normals are made (Mitsuba: face normals on request,
+/// else the file's, else angle-weighted smooth ones).
+fn mesh_file(o: &mut Obj, notes: &mut Notes) -> Result<ShapeDesc, InputError> {
+    let Some((file, loc)) = o.string_opt("filename")? else {
+        return Err(o.err("needs a <string name=\"filename\">"));
+    };
+    let path = o.doc.resolve(&o.node.dir, file);
+    if !path.is_file() {
+        return Err(loc.err(format!("{}: mesh file `{}` not found", o.what(), path.display())));
+    }
+    let normals = if o.bool("face_normals", false)? { MeshNormals::Face } else { MeshNormals::Smooth };
+    if normals == MeshNormals::Smooth && !has_vertex_normals(&path) {
+        notes.push(format!(
+            "{}: `{}` has no vertex normals; smooth angle-weighted normals are computed as Mitsuba does \
+             (Thürmer & Wüthrich 1998)",
+            o.what(),
+            path.display()
+        ));
+    }
+    Ok(ShapeDesc::MeshFile { path, normals })
 }
 
 /// Whether a mesh file stores per-vertex normals: an OBJ with `vn` lines, a PLY whose vertex

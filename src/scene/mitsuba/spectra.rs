@@ -235,36 +235,8 @@ fn plugin(parent: &Obj, idx: usize, role: Role) -> Result<Read, InputError> {
             let v = o.float("value", 1.0)?;
             Read { spectrum: Spectrum::Constant(v), name: format!("uniform {v}") }
         }
-        "blackbody" => {
-            let t = o.float_opt("temperature")?.ok_or_else(|| o.err("needs `temperature` (kelvin)"))?;
-            let lo = o.float("wavelength_min", 360.0)?;
-            let hi = o.float("wavelength_max", 830.0)?;
-            let scale = o.float("scale", 1.0)?;
-            let bb = Blackbody::new(t).ok_or_else(|| o.err(format!("temperature {t} K must be positive")))?;
-            if !(lo < hi) {
-                return Err(o.err(format!("wavelength_min {lo} must be below wavelength_max {hi}")));
-            }
-            let mut s = Spectrum::Blackbody(bb);
-            if lo > 360.0 || hi < 830.0 {
-                s = windowed(bb, lo, hi)?;
-            }
-            Read { spectrum: s.scaled(scale), name: format!("blackbody:{t}") }
-        }
-        "regular" => {
-            let lo = o.float_opt("wavelength_min")?.or(o.float_opt("lambda_min")?);
-            let hi = o.float_opt("wavelength_max")?.or(o.float_opt("lambda_max")?);
-            let (Some(lo), Some(hi)) = (lo, hi) else {
-                return Err(o.err("needs `wavelength_min`, `wavelength_max` and `values`"));
-            };
-            let v = list(&mut o, "values")?;
-            if v.len() < 2 || !(lo < hi) {
-                return Err(o.err("needs at least two `values` over wavelength_min < wavelength_max"));
-            }
-            let n = v.len() - 1;
-            let p: Vec<(f64, f64)> =
-                v.iter().enumerate().map(|(i, &y)| (lo + (hi - lo) * i as f64 / n as f64, y)).collect();
-            pairs(&p, "regular").map_err(|e| o.err(e.message))?
-        }
+        "blackbody" => blackbody(&mut o)?,
+        "regular" => regular(&mut o)?,
         "irregular" => {
             let l = list(&mut o, "wavelengths")?;
             let v = list(&mut o, "values")?;
@@ -288,6 +260,41 @@ fn plugin(parent: &Obj, idx: usize, role: Role) -> Result<Read, InputError> {
     };
     o.finish()?;
     Ok(r)
+}
+
+/// `blackbody`: Planck's law at `temperature` [K], zero outside [`wavelength_min`,
+/// `wavelength_max`], times `scale`.
+fn blackbody(o: &mut Obj) -> Result<Read, InputError> {
+    let t = o.float_opt("temperature")?.ok_or_else(|| o.err("needs `temperature` (kelvin)"))?;
+    let lo = o.float("wavelength_min", 360.0)?;
+    let hi = o.float("wavelength_max", 830.0)?;
+    let scale = o.float("scale", 1.0)?;
+    let bb = Blackbody::new(t).ok_or_else(|| o.err(format!("temperature {t} K must be positive")))?;
+    if !(lo < hi) {
+        return Err(o.err(format!("wavelength_min {lo} must be below wavelength_max {hi}")));
+    }
+    let mut s = Spectrum::Blackbody(bb);
+    if lo > 360.0 || hi < 830.0 {
+        s = windowed(bb, lo, hi)?;
+    }
+    Ok(Read { spectrum: s.scaled(scale), name: format!("blackbody:{t}") })
+}
+
+/// `regular`: `values` evenly spaced over [`wavelength_min`, `wavelength_max`].
+fn regular(o: &mut Obj) -> Result<Read, InputError> {
+    let lo = o.float_opt("wavelength_min")?.or(o.float_opt("lambda_min")?);
+    let hi = o.float_opt("wavelength_max")?.or(o.float_opt("lambda_max")?);
+    let (Some(lo), Some(hi)) = (lo, hi) else {
+        return Err(o.err("needs `wavelength_min`, `wavelength_max` and `values`"));
+    };
+    let v = list(o, "values")?;
+    if v.len() < 2 || !(lo < hi) {
+        return Err(o.err("needs at least two `values` over wavelength_min < wavelength_max"));
+    }
+    let n = v.len() - 1;
+    let p: Vec<(f64, f64)> =
+        v.iter().enumerate().map(|(i, &y)| (lo + (hi - lo) * i as f64 / n as f64, y)).collect();
+    pairs(&p, "regular").map_err(|e| o.err(e.message))
 }
 
 /// A black body restricted to [lo, hi] (zero outside), tabulated every nm (linear

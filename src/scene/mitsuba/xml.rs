@@ -278,58 +278,38 @@ impl Parser {
             let l = (ctx.loc_of)(c.range().start);
             return Err(l.err(format!("<{}> cannot appear inside the property <{tag}>", c.tag_name().name())));
         }
-        let name = |a: &Attrs| -> Result<String, InputError> {
-            let n = a.req("name")?;
-            Ok(if ctx.upgrade { camel_to_underscore(n) } else { n.to_string() })
-        };
-        let value = match tag {
-            "float" => {
-                a.only(&["name", "value"])?;
-                Value::Float(parse_f64(a.req("value")?, a.at("value"))?)
+        match tag {
+            "ref" => {
+                a.only(&["id", "name"])?;
+                let id = a.req("id")?.to_string();
+                let n = match a.get("name") {
+                    Some(n) => n.to_string(),
+                    None => next_arg(counter),
+                };
+                self.add_prop(pidx, n, Value::Ref(id), a.loc.clone())
             }
-            "integer" => {
-                a.only(&["name", "value"])?;
-                let s = a.req("value")?;
-                Value::Int(
-                    s.trim()
-                        .parse::<i64>()
-                        .map_err(|_| a.at("value").err(format!("`{s}` is not an integer")))?,
-                )
+            "default" => self.default(&a),
+            "path" => self.search_path(&a, pidx, ctx),
+            "include" => self.include(&a, pidx, counter, ctx),
+            "alias" => self.alias(&a),
+            _ => {
+                let value = self.property_value(el, tag, &a, ctx)?;
+                let n = a.req("name")?;
+                let n = if ctx.upgrade { camel_to_underscore(n) } else { n.to_string() };
+                self.add_prop(pidx, n, value, a.loc.clone())
             }
-            "boolean" => {
-                a.only(&["name", "value"])?;
-                let s = a.req("value")?;
-                match s.to_ascii_lowercase().as_str() {
-                    "true" => Value::Bool(true),
-                    "false" => Value::Bool(false),
-                    _ => {
-                        return Err(a.at("value").err(format!("`{s}` is not a boolean (use true or false)")));
-                    }
-                }
-            }
-            "string" => {
-                a.only(&["name", "value"])?;
-                Value::Str(a.req("value")?.to_string())
-            }
-            "point" | "vector" => {
-                a.only(&["name", "value", "x", "y", "z"])?;
-                let v = xyz(&a, None)?;
-                if tag == "point" { Value::Point(v) } else { Value::Vector(v) }
-            }
-            "rgb" => {
-                a.only(&["name", "value"])?;
-                let s = a.req("value")?;
-                let n = numbers(s, a.at("value"))?;
-                match n.as_slice() {
-                    [v] => Value::Rgb(DVec3::splat(*v)),
-                    [r, g, b] => Value::Rgb(DVec3::new(*r, *g, *b)),
-                    _ => {
-                        return Err(a
-                            .at("value")
-                            .err(format!("<rgb> takes one or three values, found {}", n.len())));
-                    }
-                }
-            }
+        }
+    }
+
+    /// The value of a named property element (`<float>` … `<transform>`).
+    fn property_value(
+        &mut self,
+        el: roxmltree::Node,
+        tag: &str,
+        a: &Attrs,
+        ctx: &FileCtx,
+    ) -> Result<Value, InputError> {
+        Ok(match tag {
             "spectrum" => {
                 a.only(&["name", "value", "filename"])?;
                 match (a.get("value"), a.get("filename")) {
@@ -350,75 +330,69 @@ impl Parser {
                 }
                 Value::Transform(m)
             }
-            "ref" => {
-                a.only(&["id", "name"])?;
-                let id = a.req("id")?.to_string();
-                let n = match a.get("name") {
-                    Some(n) => n.to_string(),
-                    None => next_arg(counter),
-                };
-                return self.add_prop(pidx, n, Value::Ref(id), a.loc.clone());
-            }
-            "default" => {
-                a.only(&["name", "value"])?;
-                let (n, v) = (a.req("name")?, a.req("value")?);
-                if n.is_empty() {
-                    return Err(a.at("name").err("<default> needs a non-empty `name`"));
-                }
-                self.params.insert(n, v, false);
-                return Ok(());
-            }
-            "path" => {
-                a.only(&["value"])?;
-                if pidx != 0 {
-                    return Err(a.loc.err("<path> can only appear directly inside <scene>"));
-                }
-                let v = a.req("value")?;
-                let mut p = ctx.dir.join(v);
-                if !p.exists() {
-                    p = self.doc.base.join(v);
-                }
-                if !p.is_dir() {
-                    return Err(a.at("value").err(format!("<path>: folder `{v}` not found")));
-                }
-                self.doc.search.push(p);
-                return Ok(());
-            }
-            "include" => {
-                a.only(&["filename", "name"])?;
-                let f = a.req("filename")?;
-                let p = self.doc.resolve(ctx.dir, f);
-                let text = crate::limits::read_text(&p).map_err(|e| {
-                    a.at("filename").err(format!("cannot read included file `{}`: {e}", p.display()))
-                })?;
-                self.budget.take(text.len()).map_err(|m| a.at("filename").err(m))?;
-                let dir = p.parent().map(Path::to_path_buf).unwrap_or_default();
-                return self.file(
-                    &p.display().to_string(),
-                    &text,
-                    &dir,
-                    Some((pidx, counter)),
-                    ctx.depth + 1,
-                );
-            }
-            _ => {
-                // "alias"
-                a.only(&["id", "as"])?;
-                let (src, dst) = (a.req("id")?, a.req("as")?);
-                let Some(&idx) = self.doc.ids.get(src) else {
-                    return Err(a
-                        .at("id")
-                        .err(format!("<alias>: no object with id `{src}` before this point")));
-                };
-                if self.doc.ids.contains_key(dst) {
-                    return Err(a.at("as").err(format!("<alias>: id `{dst}` already exists")));
-                }
-                self.doc.ids.insert(dst.to_string(), idx);
-                return Ok(());
-            }
+            _ => scalar_value(tag, a)?,
+        })
+    }
+
+    /// `<default name value>`: a value for `$name` unless one is given already.
+    fn default(&mut self, a: &Attrs) -> Result<(), InputError> {
+        a.only(&["name", "value"])?;
+        let (n, v) = (a.req("name")?, a.req("value")?);
+        if n.is_empty() {
+            return Err(a.at("name").err("<default> needs a non-empty `name`"));
+        }
+        self.params.insert(n, v, false);
+        Ok(())
+    }
+
+    /// `<path value>`: a folder to search for files (relative to the file, then the scene's).
+    fn search_path(&mut self, a: &Attrs, pidx: usize, ctx: &FileCtx) -> Result<(), InputError> {
+        a.only(&["value"])?;
+        if pidx != 0 {
+            return Err(a.loc.err("<path> can only appear directly inside <scene>"));
+        }
+        let v = a.req("value")?;
+        let mut p = ctx.dir.join(v);
+        if !p.exists() {
+            p = self.doc.base.join(v);
+        }
+        if !p.is_dir() {
+            return Err(a.at("value").err(format!("<path>: folder `{v}` not found")));
+        }
+        self.doc.search.push(p);
+        Ok(())
+    }
+
+    /// `<include filename>`: the file's elements join element `pidx`.
+    fn include(
+        &mut self,
+        a: &Attrs,
+        pidx: usize,
+        counter: &mut usize,
+        ctx: &FileCtx,
+    ) -> Result<(), InputError> {
+        a.only(&["filename", "name"])?;
+        let f = a.req("filename")?;
+        let p = self.doc.resolve(ctx.dir, f);
+        let text = crate::limits::read_text(&p)
+            .map_err(|e| a.at("filename").err(format!("cannot read included file `{}`: {e}", p.display())))?;
+        self.budget.take(text.len()).map_err(|m| a.at("filename").err(m))?;
+        let dir = p.parent().map(Path::to_path_buf).unwrap_or_default();
+        self.file(&p.display().to_string(), &text, &dir, Some((pidx, counter)), ctx.depth + 1)
+    }
+
+    /// `<alias id as>`: a second id for an object declared before.
+    fn alias(&mut self, a: &Attrs) -> Result<(), InputError> {
+        a.only(&["id", "as"])?;
+        let (src, dst) = (a.req("id")?, a.req("as")?);
+        let Some(&idx) = self.doc.ids.get(src) else {
+            return Err(a.at("id").err(format!("<alias>: no object with id `{src}` before this point")));
         };
-        let n = name(&a)?;
-        self.add_prop(pidx, n, value, a.loc.clone())
+        if self.doc.ids.contains_key(dst) {
+            return Err(a.at("as").err(format!("<alias>: id `{dst}` already exists")));
+        }
+        self.doc.ids.insert(dst.to_string(), idx);
+        Ok(())
     }
 
     fn object(
@@ -487,4 +461,55 @@ fn next_arg(counter: &mut usize) -> String {
     let n = format!("_arg_{counter}");
     *counter += 1;
     n
+}
+
+/// The value of `<float>`, `<integer>`, `<boolean>`, `<string>`, `<point>`, `<vector>` or
+/// `<rgb>` (the property tags read from attributes alone).
+fn scalar_value(tag: &str, a: &Attrs) -> Result<Value, InputError> {
+    Ok(match tag {
+        "float" => {
+            a.only(&["name", "value"])?;
+            Value::Float(parse_f64(a.req("value")?, a.at("value"))?)
+        }
+        "integer" => {
+            a.only(&["name", "value"])?;
+            let s = a.req("value")?;
+            Value::Int(
+                s.trim().parse::<i64>().map_err(|_| a.at("value").err(format!("`{s}` is not an integer")))?,
+            )
+        }
+        "boolean" => {
+            a.only(&["name", "value"])?;
+            let s = a.req("value")?;
+            match s.to_ascii_lowercase().as_str() {
+                "true" => Value::Bool(true),
+                "false" => Value::Bool(false),
+                _ => return Err(a.at("value").err(format!("`{s}` is not a boolean (use true or false)"))),
+            }
+        }
+        "string" => {
+            a.only(&["name", "value"])?;
+            Value::Str(a.req("value")?.to_string())
+        }
+        "point" | "vector" => {
+            a.only(&["name", "value", "x", "y", "z"])?;
+            let v = xyz(a, None)?;
+            if tag == "point" { Value::Point(v) } else { Value::Vector(v) }
+        }
+        _ => {
+            // "rgb"
+            a.only(&["name", "value"])?;
+            let s = a.req("value")?;
+            let n = numbers(s, a.at("value"))?;
+            match n.as_slice() {
+                [v] => Value::Rgb(DVec3::splat(*v)),
+                [r, g, b] => Value::Rgb(DVec3::new(*r, *g, *b)),
+                _ => {
+                    return Err(a
+                        .at("value")
+                        .err(format!("<rgb> takes one or three values, found {}", n.len())));
+                }
+            }
+        }
+    })
 }
