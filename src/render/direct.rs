@@ -59,6 +59,22 @@ pub fn power_heuristic(a: f64, b: f64) -> f64 {
     if a2 + b2 > 0.0 { a2 / (a2 + b2) } else { 0.0 }
 }
 
+/// One pixel sample's shading point: what the lights with extent and the mirror lobe need of
+/// the surface it sees (pbrt-v4's `SurfaceInteraction` with its `BSDF`, reduced to indices).
+#[derive(Clone, Copy)]
+pub struct ShadingPoint<'a> {
+    /// The surface hit (normals on the viewer's side).
+    pub hit: &'a Hit,
+    /// Its shading frame.
+    pub frame: &'a Frame,
+    /// ω_o in the shading frame.
+    pub wo_l: Vec3,
+    /// The material index.
+    pub material: usize,
+    /// The sample's wavelengths.
+    pub wl: &'a Wavelengths,
+}
+
 /// A direction sampled toward a light.
 #[derive(Clone, Copy, Debug)]
 pub struct EmitterSample {
@@ -193,21 +209,18 @@ impl Direct {
         Some(env + self.env_emission(ray.d.as_dvec3().normalize()))
     }
 
-    /// XYZ of the light with extent reflected at `hit` toward `wo_l` (module doc): one light
-    /// sample per sampled light and one BRDF sample, MIS-weighted.
-    #[allow(clippy::too_many_arguments)]
+    /// XYZ of the light with extent reflected at `pt` toward its ω_o (module doc): one light
+    /// sample per sampled light and one BRDF sample (sample `s` of the pixel keyed `key`),
+    /// MIS-weighted.
     pub fn shade(
         &self,
         ctx: &Context,
-        hit: &Hit,
-        frame: &Frame,
-        wo_l: Vec3,
-        material: usize,
+        pt: &ShadingPoint,
         (key, s): (u64, u32),
-        wl: &Wavelengths,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
+        let ShadingPoint { hit, frame, wo_l, material, .. } = *pt;
         if !self.active() || wo_l.z <= 0.0 {
             return DVec3::ZERO;
         }
@@ -221,8 +234,7 @@ impl Direct {
         for (k, &li) in self.lights.iter().enumerate() {
             let light = &sc.lights[li];
             if self.env_of(li).is_some() {
-                let pt = super::direct_env::EnvPoint { hit, frame, wo_l, material, wl };
-                xyz += self.env_light_sample(ctx, &pt, (li, k), (key, s), scratch, counters);
+                xyz += self.env_light_sample(ctx, pt, (li, k), (key, s), scratch, counters);
                 continue;
             }
             let u = stratified_2d(seed, key, s, spp, dim::LIGHT + k as u32);
@@ -246,36 +258,30 @@ impl Direct {
             }
             let pb = sampler.map_or(0.0, |b| b.pdf(wo_d, wi_l.as_dvec3()));
             let g = light.scale * wi_l.z as f64 * power_heuristic(es.pdf, pb) / es.pdf;
-            xyz += self.contribution(ctx, material, li, wi_l, g, es.distance, wo_l, wl, scratch, counters);
+            let lit = LitLight { light: li, wi_l, g, distance: es.distance };
+            xyz += self.contribution(ctx, pt, lit, scratch, counters);
         }
         if let Some(b) = sampler {
             let u0 = uniform(seed, key, s, dim::BRDF);
             let (u1, u2) = stratified_2d(seed, key, s, spp, dim::BRDF + 1);
             if let Some((wi_d, pb)) = b.sample(wo_d, (u0, u1, u2)) {
-                xyz +=
-                    self.brdf_sample(ctx, hit, frame, p, n, material, wi_d, pb, wo_l, wl, scratch, counters);
+                xyz += self.brdf_sample(ctx, pt, (wi_d, pb), scratch, counters);
             }
         }
         xyz
     }
 
-    /// The BRDF sample ω_i (local, pdf `pb`): what it reaches, MIS-weighted.
-    #[allow(clippy::too_many_arguments)]
+    /// The BRDF sample ω_i = `wi_d` (local, pdf `pb`) at `pt`: what it reaches, MIS-weighted.
     fn brdf_sample(
         &self,
         ctx: &Context,
-        hit: &Hit,
-        frame: &Frame,
-        p: DVec3,
-        n: DVec3,
-        material: usize,
-        wi_d: DVec3,
-        pb: f64,
-        wo_l: Vec3,
-        wl: &Wavelengths,
+        pt: &ShadingPoint,
+        (wi_d, pb): (DVec3, f64),
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
+        let (hit, frame) = (pt.hit, pt.frame);
+        let (p, n) = (hit.p.as_dvec3(), frame.z.as_dvec3());
         let sc = ctx.scene;
         let wi_l = wi_d.as_vec3();
         let wi = frame.to_world(wi_l).normalize();
@@ -291,7 +297,8 @@ impl Direct {
             Some(Ok((li, h))) => {
                 let pl = super::emitter_hits::light_pdf(&sc.lights[li], p, (h.p - p).normalize(), &h);
                 let g = sc.lights[li].scale * wi_l.z as f64 * power_heuristic(pb, pl) / pb;
-                xyz += self.contribution(ctx, material, li, wi_l, g, h.t, wo_l, wl, scratch, counters);
+                let lit = LitLight { light: li, wi_l, g, distance: h.t };
+                xyz += self.contribution(ctx, pt, lit, scratch, counters);
             }
             Some(Err(())) => {}
             None if t_geo.is_infinite() => {
@@ -299,51 +306,34 @@ impl Direct {
                     if matches!(sc.lights[li].kind, LightKind::Environment) {
                         let pl = environment_pdf(n, wi.as_dvec3());
                         let g = sc.lights[li].scale * wi_l.z as f64 * power_heuristic(pb, pl) / pb;
-                        xyz += self.contribution(
-                            ctx,
-                            material,
-                            li,
-                            wi_l,
-                            g,
-                            f64::INFINITY,
-                            wo_l,
-                            wl,
-                            scratch,
-                            counters,
-                        );
+                        let lit = LitLight { light: li, wi_l, g, distance: f64::INFINITY };
+                        xyz += self.contribution(ctx, pt, lit, scratch, counters);
                     }
                 }
-                let pt = super::direct_env::EnvPoint { hit, frame, wo_l, material, wl };
-                xyz += self.env_escaped(ctx, &pt, (wi.as_dvec3(), wi_l), pb, scratch, counters);
+                xyz += self.env_escaped(ctx, pt, (wi.as_dvec3(), wi_l), pb, scratch, counters);
             }
             None => {}
         }
         xyz
     }
 
-    /// `g × XYZ[f_r(ω_i, ω_o) S_norm]` through the render's estimator.
-    #[allow(clippy::too_many_arguments)]
+    /// `lit.g × XYZ[f_r(ω_i, ω_o) S_norm]` at `pt` through the render's estimator.
     fn contribution(
         &self,
         ctx: &Context,
-        material: usize,
-        li: usize,
-        wi_l: Vec3,
-        g: f64,
-        distance: f64,
-        wo_l: Vec3,
-        wl: &Wavelengths,
+        pt: &ShadingPoint,
+        lit: LitLight,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
+        let g = lit.g;
         if !(g > 0.0) || !g.is_finite() {
             return DVec3::ZERO;
         }
-        let lit = LitLight { light: li, wi_l, g, distance };
         g * ctx.estimator().light_xyz(
             ctx.scene,
-            LightQuery { material, light: &lit, wo: wo_l, texture: None },
-            wl,
+            LightQuery { material: pt.material, light: &lit, wo: pt.wo_l, texture: None },
+            pt.wl,
             scratch,
             counters,
         )

@@ -8,31 +8,15 @@
 
 use glam::{DVec3, Vec3};
 
-use super::direct::{Direct, power_heuristic};
+use super::direct::{Direct, ShadingPoint, power_heuristic};
 use super::env_light::EnvLight;
-use super::estimator::Wavelengths;
 use super::integrator::Context;
 use super::sampler::{dim, stratified_2d};
 use super::spectral::Scratch;
 use super::stats::{Counters, Stats};
 use crate::error::Error;
-use crate::geometry::{Frame, Hit};
 use crate::plan::Plan;
 use crate::scene::{LightKind, Scene};
-
-/// One pixel sample's shading point, as the map samplers need it.
-pub(super) struct EnvPoint<'a> {
-    /// The surface hit (normals on the viewer's side).
-    pub hit: &'a Hit,
-    /// Its shading frame.
-    pub frame: &'a Frame,
-    /// ω_o in the shading frame.
-    pub wo_l: Vec3,
-    /// The material index.
-    pub material: usize,
-    /// The sample's wavelengths.
-    pub wl: &'a Wavelengths,
-}
 
 impl Direct {
     /// `self` with the render-time data of the scene's environment maps for `plan`'s mode.
@@ -73,7 +57,7 @@ impl Direct {
     pub(super) fn env_light_sample(
         &self,
         ctx: &Context,
-        pt: &EnvPoint,
+        pt: &ShadingPoint,
         (li, k): (usize, usize),
         (key, s): (u64, u32),
         scratch: &mut Scratch,
@@ -104,16 +88,15 @@ impl Direct {
         if !(g > 0.0 && g.is_finite()) {
             return DVec3::ZERO;
         }
-        g * env.xyz(sc, ctx.estimator(), pt.material, (wi, wi_l, pt.wo_l), pt.wl, scratch, counters)
+        g * env.xyz(sc, ctx.estimator(), pt, (wi, wi_l), scratch, counters)
     }
 
     /// A BRDF sample (world `wi`, local `wi_l`, pdf `pb`) that left the scene: what every map
     /// gives it, MIS-weighted against the maps' own sampling.
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn env_escaped(
         &self,
         ctx: &Context,
-        pt: &EnvPoint,
+        pt: &ShadingPoint,
         (wi, wi_l): (DVec3, Vec3),
         pb: f64,
         scratch: &mut Scratch,
@@ -124,15 +107,7 @@ impl Direct {
             let pl = env.pdf(wi);
             let g = wi_l.z as f64 * power_heuristic(pb, pl) / pb;
             if g > 0.0 && g.is_finite() {
-                xyz += g * env.xyz(
-                    ctx.scene,
-                    ctx.estimator(),
-                    pt.material,
-                    (wi, wi_l, pt.wo_l),
-                    pt.wl,
-                    scratch,
-                    counters,
-                );
+                xyz += g * env.xyz(ctx.scene, ctx.estimator(), pt, (wi, wi_l), scratch, counters);
             }
         }
         xyz

@@ -28,6 +28,7 @@ use std::sync::Arc;
 
 use glam::{DMat3, DVec3, Vec3};
 
+use super::direct::ShadingPoint;
 use super::env_distribution::EnvDistribution;
 use super::estimator::{Estimator, Wavelengths};
 use super::spectral::Scratch;
@@ -172,19 +173,18 @@ impl EnvLight {
         self.dist.as_ref().map_or(0.0, |d| d.pdf(&self.map, wi))
     }
 
-    /// XYZ of `f_r(ω_i, ω_o) L(λ, ω_i)` for `material`, ω_i = `wi_l` (shading frame) with world
+    /// XYZ of `f_r(ω_i, ω_o) L(λ, ω_i)` at `pt`, ω_i = `wi_l` (shading frame) with world
     /// direction `wi`: the contribution once multiplied by `cosθ_i × MIS weight / pdf`.
-    #[allow(clippy::too_many_arguments)]
     pub fn xyz(
         &self,
         scene: &Scene,
         estimator: &Estimator,
-        material: usize,
-        (wi, wi_l, wo_l): (DVec3, Vec3, Vec3),
-        wl: &Wavelengths,
+        pt: &ShadingPoint,
+        (wi, wi_l): (DVec3, Vec3),
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
+        let ShadingPoint { wo_l, material, wl, .. } = *pt;
         let l = self.map.lookup(wi);
         if !(l.f > 0.0) {
             return DVec3::ZERO;

@@ -339,23 +339,22 @@ impl<'a> Context<'a> {
                 let wl = est.wavelengths(sc, key, s, self.spp());
                 let frame = hit.shading_frame();
                 let wo_l = frame.to_local(wo);
+                let pt = super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, wl: &wl };
                 if has_delta {
                     let mut lit = std::mem::take(&mut scratch.lit);
                     self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
                     xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
                     scratch.lit = lit;
-                    let pt =
-                        super::direct_env::EnvPoint { hit: &hit, frame: &frame, wo_l, material, wl: &wl };
                     xyz += self.direct.mirror(self, &pt, scratch, counters);
                 }
-                xyz +=
-                    self.direct.shade(self, &hit, &frame, wo_l, material, (key, s), &wl, scratch, counters);
+                xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
             }
             return SampleValue { film, xyz, coverage: 1.0 };
         }
         let wl = est.wavelengths(sc, key, s, self.spp());
         let frame = hit.shading_frame();
         let wo_l = frame.to_local(wo);
+        let pt = super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, wl: &wl };
         let mut lit = std::mem::take(&mut scratch.lit);
         self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
         let tex = self.textures.point(sc, self.world, &hit, film, counters);
@@ -366,11 +365,10 @@ impl<'a> Context<'a> {
         }
         if has_delta {
             xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
-            let pt = super::direct_env::EnvPoint { hit: &hit, frame: &frame, wo_l, material, wl: &wl };
             xyz += self.direct.mirror(self, &pt, scratch, counters);
         }
         scratch.lit = lit;
-        xyz += self.direct.shade(self, &hit, &frame, wo_l, material, (key, s), &wl, scratch, counters);
+        xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
         xyz += est.ambient(material, &wl, counters);
         SampleValue { film, xyz, coverage: 1.0 }
     }

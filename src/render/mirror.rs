@@ -16,8 +16,7 @@
 
 use glam::{DVec3, Vec3};
 
-use super::direct::Direct;
-use super::direct_env::EnvPoint;
+use super::direct::{Direct, ShadingPoint};
 use super::integrator::Context;
 use super::spectral::Scratch;
 use super::stats::Counters;
@@ -29,11 +28,11 @@ impl Direct {
     pub(super) fn mirror(
         &self,
         ctx: &Context,
-        pt: &EnvPoint,
+        pt: &ShadingPoint,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
-        let EnvPoint { hit, frame, wo_l, material, wl } = *pt;
+        let ShadingPoint { hit, frame, wo_l, material, wl } = *pt;
         if !self.active() || wo_l.z <= 0.0 {
             return DVec3::ZERO;
         }

@@ -172,30 +172,40 @@ fn sample_bins(
     let mut lit = std::mem::take(&mut st.scratch.lit);
     ctx.gather_lights(&hit, &frame, wo_l, true, &mut lit, &mut st.counters);
     match binner {
-        Binner::Exact(pre) => exact_bins(ctx, grid, pre, material, wo_l, &lit, &mut st.f, out),
+        Binner::Exact(pre) => {
+            exact_bins(ctx, grid, pre, &LitPoint { material, wo: wo_l, lit: &lit }, &mut st.f, out)
+        }
         Binner::MonteCarlo { visible } => {
             if let Wavelengths::Sampled(mc) = ctx.estimator().wavelengths(sc, key, s, ctx.spp()) {
                 let lambda = &mc.lambda[..mc.n];
                 let pdf = |l: f64| if *visible { visible_pdf(l) } else { 1.0 / 470.0 };
                 let wts: Vec<f64> =
                     lambda.iter().map(|&l| 1.0 / (mc.n as f64 * pdf(l as f64) * grid.width())).collect();
-                mc_bins(ctx, grid, material, wo_l, &lit, lambda, &wts, &mut st.f, out);
+                let pt = LitPoint { material, wo: wo_l, lit: &lit };
+                mc_bins(ctx, grid, &pt, (lambda, &wts), &mut st.f, out);
             }
         }
     }
     st.scratch.lit = lit;
 }
 
+/// One pixel sample's shading point with the point and directional lights that reach it.
+struct LitPoint<'a> {
+    /// The material index.
+    material: usize,
+    /// ω_o in the shading frame.
+    wo: Vec3,
+    /// The lights that reach it, unoccluded.
+    lit: &'a [super::integrator::LitLight],
+}
+
 /// The deterministic bins of one shading point: per lit light `g ×` the terms' per-bin data,
 /// the mirror spike (1 nm nodes of ρ_s·I/(π r²)), the ambient means.
-#[allow(clippy::too_many_arguments)]
 fn exact_bins(
     ctx: &Context,
     grid: &BinGrid,
     pre: &BinPrecomputed,
-    material: usize,
-    wo: Vec3,
-    lit: &[super::integrator::LitLight],
+    &LitPoint { material, wo, lit }: &LitPoint,
     f: &mut Vec<f32>,
     out: &mut [f64],
 ) {
@@ -254,15 +264,11 @@ fn spike(
 
 /// The Monte Carlo bins of one shading point: the radiance at each sampled λ_j (lights, spike,
 /// ambient) times `wts[j] = 1/(N p(λ_j) w)`, added to λ_j's bin.
-#[allow(clippy::too_many_arguments)]
 fn mc_bins(
     ctx: &Context,
     grid: &BinGrid,
-    material: usize,
-    wo: Vec3,
-    lit: &[super::integrator::LitLight],
-    lambda: &[f32],
-    wts: &[f64],
+    &LitPoint { material, wo, lit }: &LitPoint,
+    (lambda, wts): (&[f32], &[f64]),
     f: &mut Vec<f32>,
     out: &mut [f64],
 ) {
