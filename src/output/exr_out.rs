@@ -107,19 +107,9 @@ pub(super) fn write_srgb_layer(
 /// Read back the R, G, B (and A, XYZ) channels and the text attributes of an EXR written by
 /// [`write()`] (used by tests and `prism diff`).
 pub fn read(path: &Path) -> Result<LinearImage, Error> {
-    let img = read_all_flat_layers_from_file(path).map_err(|e| {
-        Error::Input(crate::error::InputError::msg(format!("{}: cannot read EXR: {e}", path.display())))
-    })?;
-    let layer = img.layer_data.first().ok_or_else(|| Error::Internal("EXR has no layer".into()))?;
+    let layer = read_first_layer(path)?;
     let (w, h) = (layer.size.0, layer.size.1);
-    let get = |name: &str| -> Option<Vec<f32>> {
-        layer
-            .channel_data
-            .list
-            .iter()
-            .find(|c| c.name.to_string() == name)
-            .map(|c| c.sample_data.values_as_f32().collect())
-    };
+    let get = |name: &str| channel_f32(&layer, name);
     let (Some(r), Some(g), Some(b)) = (get("R"), get("G"), get("B")) else {
         return Err(Error::Input(crate::error::InputError::msg(format!(
             "{}: EXR has no R, G, B channels",
@@ -131,7 +121,34 @@ pub fn read(path: &Path) -> Result<LinearImage, Error> {
         (Some(x), Some(y), Some(z)) => Some((0..w * h).map(|i| [x[i], y[i], z[i]]).collect()),
         _ => None,
     };
-    let metadata = layer
+    let metadata = text_attributes(&layer);
+    Ok(LinearImage { width: w, height: h, rgb, alpha: get("A"), xyz, metadata })
+}
+
+/// A layer of an EXR read back, every channel as flat samples.
+pub(super) type FlatLayer = Layer<AnyChannels<FlatSamples>>;
+
+/// The first layer of the EXR file `path` (what prism writes: one layer).
+pub(super) fn read_first_layer(path: &Path) -> Result<FlatLayer, Error> {
+    let img = read_all_flat_layers_from_file(path).map_err(|e| {
+        Error::Input(crate::error::InputError::msg(format!("{}: cannot read EXR: {e}", path.display())))
+    })?;
+    img.layer_data.into_iter().next().ok_or_else(|| Error::Internal("EXR has no layer".into()))
+}
+
+/// The samples of `layer`'s channel `name` as f32 (`None`: no such channel).
+pub(super) fn channel_f32(layer: &FlatLayer, name: &str) -> Option<Vec<f32>> {
+    layer
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == name)
+        .map(|c| c.sample_data.values_as_f32().collect())
+}
+
+/// `layer`'s text attributes, as (name, text) pairs in the file's order.
+pub(super) fn text_attributes(layer: &FlatLayer) -> Vec<(String, String)> {
+    layer
         .attributes
         .other
         .iter()
@@ -139,8 +156,7 @@ pub fn read(path: &Path) -> Result<LinearImage, Error> {
             AttributeValue::Text(t) => Some((k.to_string(), t.to_string())),
             _ => None,
         })
-        .collect();
-    Ok(LinearImage { width: w, height: h, rgb, alpha: get("A"), xyz, metadata })
+        .collect()
 }
 
 #[cfg(test)]

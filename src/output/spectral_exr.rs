@@ -22,9 +22,9 @@
 
 use std::path::Path;
 
-use exr::image::read::read_all_flat_layers_from_file;
 use exr::prelude::{AnyChannel, AttributeValue, FlatSamples, LayerAttributes, SmallVec, Text};
 
+use super::exr_out::{channel_f32, read_first_layer, text_attributes};
 use super::{LinearImage, ascii};
 use crate::error::{Error, InputError};
 use crate::render::spectral_film::SpectralFilm;
@@ -99,19 +99,10 @@ pub fn channel_wavelength(name: &str) -> Option<f64> {
 
 /// Read a spectral EXR (tests, tools).
 pub fn read(path: &Path) -> Result<SpectralExr, Error> {
-    let img = read_all_flat_layers_from_file(path)
-        .map_err(|e| Error::Input(InputError::msg(format!("{}: cannot read EXR: {e}", path.display()))))?;
-    let layer = img.layer_data.first().ok_or_else(|| Error::Internal("EXR has no layer".into()))?;
+    let layer = read_first_layer(path)?;
     let (w, h) = (layer.size.0, layer.size.1);
     let mut bins: Vec<(f64, String, Vec<f32>)> = Vec::new();
-    let get = |name: &str| -> Option<Vec<f32>> {
-        layer
-            .channel_data
-            .list
-            .iter()
-            .find(|c| c.name.to_string() == name)
-            .map(|c| c.sample_data.values_as_f32().collect())
-    };
+    let get = |name: &str| channel_f32(&layer, name);
     let (Some(r), Some(g), Some(b)) = (get("R"), get("G"), get("B")) else {
         return Err(Error::Input(InputError::msg(format!("{}: no R, G, B preview", path.display()))));
     };
@@ -122,15 +113,7 @@ pub fn read(path: &Path) -> Result<SpectralExr, Error> {
         }
     }
     bins.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let text = layer
-        .attributes
-        .other
-        .iter()
-        .filter_map(|(k, v)| match v {
-            AttributeValue::Text(t) => Some((k.to_string(), t.to_string())),
-            _ => None,
-        })
-        .collect();
+    let text = text_attributes(&layer);
     Ok(SpectralExr {
         width: w,
         height: h,
