@@ -171,17 +171,15 @@ fn sample_bins(
     let wo_l = frame.to_local(wo);
     let mut lit = std::mem::take(&mut st.scratch.lit);
     ctx.gather_lights(&hit, &frame, wo_l, true, &mut lit, &mut st.counters);
+    let pt = LitPoint { material, wo: wo_l, lit: &lit };
     match binner {
-        Binner::Exact(pre) => {
-            exact_bins(ctx, grid, pre, &LitPoint { material, wo: wo_l, lit: &lit }, &mut st.f, out)
-        }
+        Binner::Exact(pre) => exact_bins(ctx, grid, pre, &pt, &mut st.f, out),
         Binner::MonteCarlo { visible } => {
             if let Wavelengths::Sampled(mc) = ctx.estimator().wavelengths(sc, key, s, ctx.spp()) {
                 let lambda = &mc.lambda[..mc.n];
                 let pdf = |l: f64| if *visible { visible_pdf(l) } else { 1.0 / 470.0 };
                 let wts: Vec<f64> =
                     lambda.iter().map(|&l| 1.0 / (mc.n as f64 * pdf(l as f64) * grid.width())).collect();
-                let pt = LitPoint { material, wo: wo_l, lit: &lit };
                 mc_bins(ctx, grid, &pt, (lambda, &wts), &mut st.f, out);
             }
         }

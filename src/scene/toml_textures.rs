@@ -54,7 +54,9 @@ pub(super) fn textured_param(
     if is_image == t.contains_key("checkerboard") {
         return tt.err("give exactly one of `texture = \"FILE\"` and `checkerboard = { … }`".into());
     }
-    let (filter, wrap) = (tt.filter()?, tt.wrap()?);
+    let filter =
+        tt.mode("filter", FilterMode::Trilinear, FilterMode::parse, "use nearest, bilinear or trilinear")?;
+    let wrap = tt.mode("wrap", WrapMode::Repeat, WrapMode::parse, "use repeat, mirror or clamp")?;
     let to_uv = match t.get("to_uv") {
         None => UvTransform::IDENTITY,
         Some(u) => uv_table(at, v.span(), u, &format!("`{}`: `to_uv`", spec.name))?,
@@ -116,29 +118,18 @@ impl<'a> TextureTable<'a> {
         }
     }
 
-    /// `filter` (default trilinear).
-    fn filter(&self) -> Result<FilterMode, InputError> {
-        match self.text("filter")? {
-            None => Ok(FilterMode::Trilinear),
-            Some(s) => match FilterMode::parse(s) {
-                Some(f) => Ok(f),
-                None => self
-                    .err(format!("unknown texture filter `{s}`"))
-                    .map_err(|e| e.with_hint("use nearest, bilinear or trilinear")),
-            },
-        }
-    }
-
-    /// `wrap` (default repeat).
-    fn wrap(&self) -> Result<WrapMode, InputError> {
-        match self.text("wrap")? {
-            None => Ok(WrapMode::Repeat),
-            Some(s) => match WrapMode::parse(s) {
-                Some(w) => Ok(w),
-                None => self
-                    .err(format!("unknown texture wrap `{s}`"))
-                    .map_err(|e| e.with_hint("use repeat, mirror or clamp")),
-            },
+    /// The mode named under `key` (`parse` reads its names; `default` when not given).
+    fn mode<T>(
+        &self,
+        key: &str,
+        default: T,
+        parse: fn(&str) -> Option<T>,
+        names: &str,
+    ) -> Result<T, InputError> {
+        let Some(s) = self.text(key)? else { return Ok(default) };
+        match parse(s) {
+            Some(m) => Ok(m),
+            None => self.err(format!("unknown texture {key} `{s}`")).map_err(|e| e.with_hint(names)),
         }
     }
 
