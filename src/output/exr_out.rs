@@ -13,6 +13,7 @@ use exr::prelude::{
 
 use super::{LinearImage, WriteOptions, WriteReport, ascii};
 use crate::error::Error;
+use crate::texture::image_file::{ExrLayer, exr_channel_f32};
 
 const HALF_MAX: f32 = 65504.0;
 
@@ -109,7 +110,7 @@ pub(super) fn write_srgb_layer(
 pub fn read(path: &Path) -> Result<LinearImage, Error> {
     let layer = read_first_layer(path)?;
     let (w, h) = (layer.size.0, layer.size.1);
-    let get = |name: &str| channel_f32(&layer, name);
+    let get = |name: &str| exr_channel_f32(&layer, name);
     let (Some(r), Some(g), Some(b)) = (get("R"), get("G"), get("B")) else {
         return Err(Error::Input(crate::error::InputError::msg(format!(
             "{}: EXR has no R, G, B channels",
@@ -125,29 +126,16 @@ pub fn read(path: &Path) -> Result<LinearImage, Error> {
     Ok(LinearImage { width: w, height: h, rgb, alpha: get("A"), xyz, metadata })
 }
 
-/// A layer of an EXR read back, every channel as flat samples.
-pub(super) type FlatLayer = Layer<AnyChannels<FlatSamples>>;
-
 /// The first layer of the EXR file `path` (what prism writes: one layer).
-pub(super) fn read_first_layer(path: &Path) -> Result<FlatLayer, Error> {
+pub(super) fn read_first_layer(path: &Path) -> Result<ExrLayer, Error> {
     let img = read_all_flat_layers_from_file(path).map_err(|e| {
         Error::Input(crate::error::InputError::msg(format!("{}: cannot read EXR: {e}", path.display())))
     })?;
     img.layer_data.into_iter().next().ok_or_else(|| Error::Internal("EXR has no layer".into()))
 }
 
-/// The samples of `layer`'s channel `name` as f32 (`None`: no such channel).
-pub(super) fn channel_f32(layer: &FlatLayer, name: &str) -> Option<Vec<f32>> {
-    layer
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == name)
-        .map(|c| c.sample_data.values_as_f32().collect())
-}
-
 /// `layer`'s text attributes, as (name, text) pairs in the file's order.
-pub(super) fn text_attributes(layer: &FlatLayer) -> Vec<(String, String)> {
+pub(super) fn text_attributes(layer: &ExrLayer) -> Vec<(String, String)> {
     layer
         .attributes
         .other

@@ -24,10 +24,11 @@ use std::path::Path;
 
 use exr::prelude::{AnyChannel, AttributeValue, FlatSamples, LayerAttributes, SmallVec, Text};
 
-use super::exr_out::{channel_f32, read_first_layer, text_attributes};
+use super::exr_out::{read_first_layer, text_attributes};
 use super::{LinearImage, ascii};
 use crate::error::{Error, InputError};
 use crate::render::spectral_film::SpectralFilm;
+use crate::texture::image_file::exr_channel_f32;
 
 /// The value of `emissiveUnits`.
 pub const EMISSIVE_UNITS: &str = "W.m^-2.sr^-1";
@@ -102,7 +103,7 @@ pub fn read(path: &Path) -> Result<SpectralExr, Error> {
     let layer = read_first_layer(path)?;
     let (w, h) = (layer.size.0, layer.size.1);
     let mut bins: Vec<(f64, String, Vec<f32>)> = Vec::new();
-    let get = |name: &str| channel_f32(&layer, name);
+    let get = |name: &str| exr_channel_f32(&layer, name);
     let (Some(r), Some(g), Some(b)) = (get("R"), get("G"), get("B")) else {
         return Err(Error::Input(InputError::msg(format!("{}: no R, G, B preview", path.display()))));
     };

@@ -249,14 +249,7 @@ fn read_exr(bytes: &[u8]) -> Result<(usize, usize, Vec<[f32; 3]>), String> {
         .map_err(|e| e.to_string())?;
     let layer = &img.layer_data;
     let (w, h) = (layer.size.0, layer.size.1);
-    let get = |n: &str| -> Option<Vec<f32>> {
-        layer
-            .channel_data
-            .list
-            .iter()
-            .find(|c| c.name.to_string() == n)
-            .map(|c| c.sample_data.values_as_f32().collect())
-    };
+    let get = |n: &str| crate::texture::image_file::exr_channel_f32(layer, n);
     let (Some(r), Some(g), Some(b)) = (get("R"), get("G"), get("B")) else {
         return Err("it has no R, G, B channels".into());
     };

@@ -72,6 +72,19 @@ fn load_image(path: &Path, linear: bool) -> Result<LinearImage, InputError> {
     Ok(LinearImage { width, height, grey, rgb })
 }
 
+/// A layer of an OpenEXR file read with every channel as flat samples.
+pub type ExrLayer = exr::prelude::Layer<exr::prelude::AnyChannels<exr::prelude::FlatSamples>>;
+
+/// The samples of `layer`'s channel `name` as f32 (`None`: no such channel).
+pub fn exr_channel_f32(layer: &ExrLayer, name: &str) -> Option<Vec<f32>> {
+    layer
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == name)
+        .map(|c| c.sample_data.values_as_f32().collect())
+}
+
 fn load_exr(path: &Path) -> Result<LinearImage, InputError> {
     use exr::prelude::*;
     let name = path.display();
