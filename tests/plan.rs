@@ -633,3 +633,20 @@ fn no_material_reads_uv_so_the_plan_skips_it() {
     let json = prism::plan::print::to_json(&p, false);
     assert_eq!(json["hit_needs"]["uv"], serde_json::json!(false));
 }
+
+/// A mirror lit only by an environment map reads the map's basis tables, so `auto` builds no
+/// table of ρ_s per light shape for it (lights with a radius get one: `tests/render_spike.rs`).
+#[test]
+fn no_spike_table_for_a_mirror_under_an_environment_map() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/mirror_envmap.toml");
+    let sc = scene::load(std::path::Path::new(path)).unwrap();
+    let plan = Plan::build(&sc);
+    let pre = prism::plan::precompute::Precomputed::new(&plan, &sc).unwrap();
+    let mirrors: Vec<usize> =
+        (0..sc.materials.len()).filter(|&m| plan.materials[m].delta.is_some()).collect();
+    assert_eq!(mirrors.len(), 2, "gold and nickel");
+    for &m in &mirrors {
+        assert!(plan.materials[m].delta.as_ref().unwrap().rendered);
+        assert!(pre.spikes[m].iter().all(Option::is_none), "{}", plan.materials[m].name);
+    }
+}
