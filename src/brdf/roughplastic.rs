@@ -34,6 +34,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use glam::{DVec3, Vec3};
+use rayon::prelude::*;
 
 use super::cook_torrance::{CookTorrance, CookTorranceConfig, CtFresnel, Normalization};
 use super::fresnel;
@@ -129,21 +130,22 @@ impl RoughPlastic {
                 rd: Spectrum::Constant(0.0),
             },
         );
+        // The integrals at the nodes are independent: they run on the current rayon pool (the
+        // CLI loads a scene inside one sized by `--threads`), and the sums below add the
+        // collected values in node order, so the bits do not depend on the thread count.
+        let integrals = |mus: &[f64], eta: f64, reflect: bool| -> Vec<f64> {
+            mus.par_iter().map(|&mu| coating_integral(&ndf, mu, eta, reflect)).collect()
+        };
         let nodes: Vec<f64> = (0..TABLE_RES).map(|k| (k as f64 / (TABLE_RES - 1) as f64).max(1e-6)).collect();
-        let transmittance: Vec<f64> =
-            nodes.iter().map(|&mu| coating_integral(&ndf, mu, eta, false)).collect();
+        let transmittance = integrals(&nodes, eta, false);
         let internal_reflectance = if exact_internal {
             let (x, w) = gauss_legendre(48);
-            x.iter()
-                .zip(&w)
-                .map(|(x, w)| {
-                    let mu = 0.5 * (x + 1.0);
-                    0.5 * w * 2.0 * coating_integral(&ndf, mu, 1.0 / eta, true) * mu
-                })
-                .sum()
+            let mus: Vec<f64> = x.iter().map(|x| 0.5 * (x + 1.0)).collect();
+            let r = integrals(&mus, 1.0 / eta, true);
+            w.iter().zip(&mus).zip(&r).map(|((w, mu), r)| 0.5 * w * 2.0 * r * mu).sum()
         } else {
-            2.0 * nodes.iter().map(|&mu| coating_integral(&ndf, mu, 1.0 / eta, true) * mu).sum::<f64>()
-                / TABLE_RES as f64
+            let r = integrals(&nodes, 1.0 / eta, true);
+            2.0 * nodes.iter().zip(&r).map(|(mu, r)| r * mu).sum::<f64>() / TABLE_RES as f64
         };
         let diffuse = if nonlinear {
             Term::of_scalar(
@@ -367,5 +369,36 @@ mod tests {
         assert!(INFO.with_defaults().unwrap().claims_energy_conservation());
         let thin = INFO.instantiate(vec![("int_ior".into(), ParamValue::Float(0.001))]).unwrap();
         assert!(!thin.claims_energy_conservation());
+    }
+
+    /// The coating integrals run on the current pool: the tables and R_int have the same bits
+    /// for 1 and 3 threads, and equal the integrals taken one by one in node order.
+    #[test]
+    fn coating_tables_have_the_same_bits_for_any_thread_count() {
+        let ndf = Ndf::isotropic(NdfKind::Ggx, 0.3);
+        let build = |threads: usize, exact: bool| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                RoughPlastic::new(ndf, 1.5, Spectrum::Constant(0.5), Spectrum::Constant(1.0), false, exact)
+            })
+        };
+        for exact in [false, true] {
+            let (a, b) = (build(1, exact), build(3, exact));
+            assert_eq!(a.internal_reflectance().to_bits(), b.internal_reflectance().to_bits());
+            for k in 0..=40 {
+                let mu = k as f64 / 40.0;
+                assert_eq!(a.transmittance(mu).to_bits(), b.transmittance(mu).to_bits(), "{mu}");
+            }
+        }
+        let plain = build(2, false);
+        let serial = 2.0
+            * (0..TABLE_RES)
+                .map(|k| {
+                    let mu = (k as f64 / (TABLE_RES - 1) as f64).max(1e-6);
+                    coating_integral(&ndf, mu, 1.0 / 1.5, true) * mu
+                })
+                .sum::<f64>()
+            / TABLE_RES as f64;
+        assert_eq!(plain.internal_reflectance().to_bits(), serial.to_bits());
     }
 }

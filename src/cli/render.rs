@@ -105,7 +105,14 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     check_flags(&a, dest.format)?;
     let outputs = check_outputs(&a)?;
     let t = Instant::now();
-    let (mut sc, notes) = a.input.load()?;
+    // what a scene's models precompute at load (roughplastic's coating integrals) runs on
+    // `--threads` threads, as the render does
+    let load_pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(prism::limits::cap_threads(a.threads).0.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::Internal(format!("thread pool: {e}")))?;
+    let (mut sc, notes) = load_pool.install(|| a.input.load())?;
+    drop(load_pool);
     output::paths::check_distinct(&outputs, &super::inputs_of(&a.input.scene, &sc))?;
     notes.iter().filter(|_| !a.quiet).for_each(|n| eprintln!("note: {n}"));
     prism::render::warnings::before(&sc).iter().for_each(|w| eprintln!("warning: {w}"));
