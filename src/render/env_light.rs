@@ -90,6 +90,29 @@ pub struct EnvLight {
     deltas: Vec<Option<Arc<dyn ScalarSpectral>>>,
 }
 
+/// `Σ_j w_j f_j L(λ_j, l)` over a quadrature rule's nodes: the rule's weights carry the light
+/// shape and the observer, `f` holds the BRDF (or mirror reflectance) at each node.
+fn rule_sum(rule: &QuadratureRule, f: &[f32], map: &EnvMap, l: &EnvLookup) -> DVec3 {
+    debug_assert_eq!(f.len(), rule.nodes.len());
+    (0..f.len()).map(|j| rule.weights[j] * (f[j] as f64 * map.spectrum(l, rule.nodes[j]))).sum()
+}
+
+/// The Monte Carlo estimate `Σ_j w_j f_j S_norm(λ_j) L(λ_j, l)` over the sampled wavelengths.
+fn mc_sum(
+    mc: &super::spectral::McLambdas,
+    f: &[f32],
+    shape: &crate::spectrum::Spectrum,
+    map: &EnvMap,
+    l: &EnvLookup,
+) -> DVec3 {
+    (0..mc.n)
+        .map(|j| {
+            let lam = mc.lambda[j] as f64;
+            mc.w[j] * (f[j] as f64 * shape.eval(lam) * map.spectrum(l, lam))
+        })
+        .sum()
+}
+
 /// `Σ_λ g(λ) S_k(λ) S_norm(λ) c̄(λ)/Σȳ` for every texel (`g = 1`: the texel XYZ).
 fn texel_xyz(map: &EnvMap, shape: &[f64], observer: Observer, g: &[f64]) -> Vec<DVec3> {
     let cmf = observer.cmf();
@@ -201,24 +224,14 @@ impl EnvLight {
                 scratch.f.resize(lanes.len(), 0.0);
                 brdf.eval_lanes(wi_l, wo_l, lanes, &mut scratch.f);
                 counters.shading.per_wavelength_evaluations += lanes.len() as u64;
-                (0..lanes.len())
-                    .map(|j| rule.weights[j] * (scratch.f[j] as f64 * map.spectrum(&l, rule.nodes[j])))
-                    .sum()
+                rule_sum(rule, &scratch.f, map, &l)
             }
             (EnvShade::MonteCarlo, Wavelengths::Sampled(mc)) => {
                 let n = mc.n;
                 scratch.f.resize(n, 0.0);
                 brdf.eval_lanes(wi_l, wo_l, &mc.lambda[..n], &mut scratch.f);
                 counters.shading.per_wavelength_evaluations += n as u64;
-                let shape =
-                    &scene.lights.iter().find(|x| x.envmap.as_ref().is_some_and(|m| Arc::ptr_eq(m, map)));
-                let Some(shape) = shape.map(|x| &x.shape.spectrum) else { return DVec3::ZERO };
-                (0..n)
-                    .map(|j| {
-                        let lam = mc.lambda[j] as f64;
-                        mc.w[j] * (scratch.f[j] as f64 * shape.eval(lam) * map.spectrum(&l, lam))
-                    })
-                    .sum()
+                mc_sum(mc, &scratch.f, &self.shape.spectrum, map, &l)
             }
             (EnvShade::MonteCarlo, Wavelengths::Fixed) => DVec3::ZERO,
             (EnvShade::Rgb, _) => {
@@ -318,19 +331,11 @@ impl EnvLight {
             (EnvShade::Exact { basis: None, .. }, _) => DVec3::ZERO,
             (EnvShade::Rule(rule, lanes), _) => {
                 lanes_at(lanes, &mut scratch.f);
-                (0..lanes.len())
-                    .map(|j| rule.weights[j] * (scratch.f[j] as f64 * map.spectrum(&l, rule.nodes[j])))
-                    .sum()
+                rule_sum(rule, &scratch.f, map, &l)
             }
             (EnvShade::MonteCarlo, Wavelengths::Sampled(mc)) => {
                 lanes_at(&mc.lambda[..mc.n], &mut scratch.f);
-                let shape = &self.shape.spectrum;
-                (0..mc.n)
-                    .map(|j| {
-                        let lam = mc.lambda[j] as f64;
-                        mc.w[j] * (scratch.f[j] as f64 * shape.eval(lam) * map.spectrum(&l, lam))
-                    })
-                    .sum()
+                mc_sum(mc, &scratch.f, &self.shape.spectrum, map, &l)
             }
             (EnvShade::MonteCarlo, Wavelengths::Fixed) => DVec3::ZERO,
             (EnvShade::Rgb, _) => {
