@@ -62,7 +62,7 @@ fn with_mode(base: &Scene, mode: &str) -> Scene {
 /// ns per camera sample through `Context::sample`.
 fn per_sample(sc: &Scene) -> f64 {
     let world = prism::render::world::build(sc).unwrap();
-    let plan = Plan::build(sc);
+    let plan = Plan::build(sc).unwrap();
     let ctx = Context::new(sc, &world, &plan).unwrap();
     let (w, h, spp) = (sc.camera.width, sc.camera.height, 4);
     best_ns(REPS, (w * h * spp) as usize, || {
@@ -97,7 +97,7 @@ fn pairs() -> Vec<(Vec3, Vec3)> {
 /// ns per (shading point, light) of material `m` under `sc`'s mode: the estimator's
 /// `light_xyz` (Monte Carlo modes draw their wavelengths per call, as a render does per sample).
 fn shading(sc: &Scene, m: usize, dirs: &[(Vec3, Vec3)]) -> f64 {
-    let plan = Plan::build(sc);
+    let plan = Plan::build(sc).unwrap();
     let est = Estimator::new(sc, &plan).unwrap();
     let mut counters = Counters::default();
     let mut scratch = Scratch::default();
@@ -109,7 +109,7 @@ fn shading(sc: &Scene, m: usize, dirs: &[(Vec3, Vec3)]) -> f64 {
                 let l = LitLight { light: 0, wi_l: wi, g: 1.0, distance: 1.0 };
                 est.light_xyz(
                     sc,
-                    LightQuery { material: m, light: &l, wo, texture: None },
+                    LightQuery { material: m, brdf: plan.brdfs[m].as_ref(), light: &l, wo, texture: None },
                     &wl,
                     &mut scratch,
                     &mut counters,
@@ -145,7 +145,7 @@ fn main() {
         row("per sample (ns, x rgb)", &full);
         for (m, mat) in base.materials.iter().enumerate() {
             let v: Vec<f64> = MODES.iter().map(|mode| shading(&with_mode(&base, mode), m, &dirs)).collect();
-            row(&format!("shade {} ({})", mat.name, mat.model.id), &v);
+            row(&format!("shade {} ({})", mat.name, mat.recipe.model.id), &v);
         }
         println!();
     }

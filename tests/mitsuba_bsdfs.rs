@@ -26,7 +26,7 @@ fn roughness_below_mitsubas_floor_is_held_there_with_a_note() {
             l.notes
         );
         if plugin == "roughconductor" {
-            let f = l.scene.materials[0].brdf.eval_one(Vec3::Z, Vec3::Z, 550.0);
+            let f = l.scene.materials[0].recipe.create().unwrap().eval_one(Vec3::Z, Vec3::Z, 550.0);
             let d = 1.0 / (std::f32::consts::PI * 1e-8);
             assert!((f / (d / 4.0) - 1.0).abs() < 1e-4, "{f}");
         }
@@ -64,16 +64,18 @@ fn bsdf_mapping() {
     assert!(e.contains("`distribution` = `phong` is not supported"), "{e}");
     // the default roughconductor is Mitsuba's: material none (η = 0 + 1i, R = 1), Beckmann 0.1
     let l = load_ok(&shape(r#"<bsdf type="roughconductor"/>"#));
-    let f = l.scene.materials[0].brdf.eval_one(Vec3::Z, Vec3::Z, 550.0);
+    let f = l.scene.materials[0].recipe.create().unwrap().eval_one(Vec3::Z, Vec3::Z, 550.0);
     let d = 1.0 / (std::f32::consts::PI * 0.01); // Beckmann D(n) = 1/(π α²); G = 1; F = 1
     assert!((f / (d / 4.0) - 1.0).abs() < 1e-4, "{f}");
     // a smooth conductor renders black and says so
     let l = load_ok(&shape(r#"<bsdf type="conductor"><string name="material" value="Cu"/></bsdf>"#));
-    assert_eq!(l.scene.materials[0].brdf.eval_one(Vec3::Z, Vec3::Z, 600.0), 0.0);
-    assert_eq!(l.scene.materials[0].model.id, "smooth-conductor");
+    assert_eq!(l.scene.materials[0].recipe.create().unwrap().eval_one(Vec3::Z, Vec3::Z, 600.0), 0.0);
+    assert_eq!(l.scene.materials[0].recipe.model.id, "smooth-conductor");
     assert!(
         l.scene.materials[0]
-            .brdf
+            .recipe
+            .create()
+            .unwrap()
             .specular_delta()
             .is_some_and(|d| d.describe().starts_with("conductor-fresnel(Cu:mitsuba"))
     );
@@ -88,7 +90,9 @@ fn bsdf_mapping() {
     // no BSDF: Mitsuba's default diffuse 0.5
     let l = load_ok(&wrap(r#"<shape type="sphere"/>"#));
     assert!(
-        (l.scene.materials[0].brdf.eval_one(Vec3::Z, Vec3::Z, 500.0) - 0.5 / std::f32::consts::PI).abs()
+        (l.scene.materials[0].recipe.create().unwrap().eval_one(Vec3::Z, Vec3::Z, 500.0)
+            - 0.5 / std::f32::consts::PI)
+            .abs()
             < 1e-7
     );
 }
@@ -148,8 +152,10 @@ material = "m"
 "#
             );
             let t = prism::scene::toml_format::parse("t.toml", &toml, Path::new(".")).unwrap();
-            let (got, want) =
-                (values(l.scene.materials[0].brdf.as_ref()), values(t.materials[0].brdf.as_ref()));
+            let (got, want) = (
+                values(l.scene.materials[0].recipe.create().unwrap().as_ref()),
+                values(t.materials[0].recipe.create().unwrap().as_ref()),
+            );
             for (g, w) in got.iter().zip(&want) {
                 assert!(
                     (g - w).abs() <= 1e-5 * w.abs(),

@@ -142,7 +142,7 @@ fn spectra_match_mitsuba_in_emitters_and_reflectances() {
             continue;
         }
         let l = load_ok(&text);
-        let brdf = &l.scene.materials[0].brdf;
+        let brdf = &l.scene.materials[0].recipe.create().unwrap();
         for p in s["reflectance"].as_array().unwrap() {
             let (lambda, want) = (f(&p[0]), f(&p[1]));
             if !(360.0..=830.0).contains(&lambda) {
@@ -251,7 +251,9 @@ fn includes_paths_and_references() {
     assert_eq!(l.scene.materials.len(), 1, "one <bsdf>, two references");
     assert_eq!(l.scene.objects[0].material, l.scene.objects[1].material);
     assert!(
-        (l.scene.materials[0].brdf.eval_one(Vec3::Z, Vec3::Z, 550.0) - 0.2 / std::f32::consts::PI).abs()
+        (l.scene.materials[0].recipe.create().unwrap().eval_one(Vec3::Z, Vec3::Z, 550.0)
+            - 0.2 / std::f32::consts::PI)
+            .abs()
             < 1e-7
     );
     std::fs::remove_dir_all(&dir).ok();
@@ -530,7 +532,7 @@ fn coloured_rgb_is_upsampled_like_mitsuba() {
         let l = load_ok(&wrap(&format!(
             r#"<shape type="sphere"><bsdf type="diffuse"><rgb name="reflectance" value="{v}"/></bsdf></shape>"#
         )));
-        let brdf = &l.scene.materials[0].brdf;
+        let brdf = &l.scene.materials[0].recipe.create().unwrap();
         let pr = |l: f64| brdf.eval_one(Vec3::Z, Vec3::Z, l as f32) as f64 * std::f64::consts::PI;
         let (m, p) = (colour(&|l| at(&re, l) * d65.eval(l)), colour(&|l| pr(l) * d65.eval(l)));
         let de_r = pixel_delta_e(xyz_to_linear_srgb(m), xyz_to_linear_srgb(p));

@@ -62,7 +62,7 @@ fn tmp(name: &str) -> PathBuf {
 
 /// (term name, how) of the ball's material.
 fn ball_terms(sc: &Scene) -> Vec<(String, TermHow)> {
-    let plan = Plan::build(sc);
+    let plan = Plan::build(sc).unwrap();
     let m = plan.materials.iter().find(|m| m.name == "ball").unwrap();
     m.terms.iter().map(|t| (t.name.to_string(), t.how.clone())).collect()
 }

@@ -4,8 +4,9 @@
 use std::sync::Arc;
 
 use glam::{DVec3, Vec3};
-use prism::brdf::{Brdf, Term, TermWeight};
+use prism::brdf::{Brdf, ModelInfo, Params, Recipe, Term, TermWeight};
 use prism::colour::image::{RgbImageView, image_delta_e};
+use prism::error::{InputError, Location};
 use prism::plan::{Plan, TermHow};
 use prism::render::{self, RenderOptions, RenderOutput};
 use prism::scene::{self, Scene, SpectralMode};
@@ -73,7 +74,7 @@ fn de(a: &RenderOutput, b: &RenderOutput) -> prism::colour::image::DeltaEStats {
 #[test]
 fn lambert_only_scene_does_no_per_wavelength_work_and_parses_no_metal() {
     let sc = parse(&scene_with("model = \"lambert\"\nalbedo = 0.7"));
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc).unwrap();
     assert!(plan.materials.iter().all(|m| m.terms.iter().all(|t| t.how == TermHow::Separable)));
     let out = render(&sc);
     assert_eq!(out.stats.shading.per_wavelength_evaluations, 0);
@@ -95,7 +96,7 @@ fn switching_to_copper_changes_plan_and_counters_as_predicted() {
     let plain = parse(&scene_with("model = \"lambert\"\nalbedo = 0.7"));
     let copper =
         parse(&scene_with("model = \"cook-torrance\"\nfresnel = \"conductor\"\nmetal = \"Cu\"\nalpha = 0.3"));
-    let (p0, p1) = (Plan::build(&plain), Plan::build(&copper));
+    let (p0, p1) = (Plan::build(&plain).unwrap(), Plan::build(&copper).unwrap());
     assert_ne!(p0.hash, p1.hash);
     let ball = p1.materials.iter().find(|m| m.name == "ball").unwrap();
     assert_eq!(ball.terms.len(), 1);
@@ -187,7 +188,7 @@ radius = 1
 material = "m"
 "#;
     let sc = parse(text);
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc).unwrap();
     let skipped = plan.shadows.iter().flatten().filter(|b| !**b).count();
     assert!(skipped > 0, "the rule should skip some pairs here: {:?}", plan.shadows);
     let out = render(&sc);
@@ -252,12 +253,26 @@ impl Brdf for DispersiveLobe {
     }
 }
 
+/// A registry row of the test's own, outside `prism::brdf::models()`.
+static DISPERSIVE: ModelInfo = ModelInfo {
+    id: "test-dispersive",
+    name: "dispersive test lobe",
+    citation: "this test",
+    summary: "a Phong-like lobe whose exponent's weight varies with λ",
+    params: &[],
+    build: dispersive,
+};
+
+fn dispersive(_: &Params) -> Result<Arc<dyn Brdf>, InputError> {
+    Ok(Arc::new(DispersiveLobe { terms: [Term::lambda_inside("lobe")] }))
+}
+
 #[test]
 fn lambda_inside_terms_get_a_swept_node_count_meeting_the_target() {
     let mut sc = parse(&scene_with("model = \"lambert\""));
     let i = sc.materials.iter().position(|m| m.name == "ball").unwrap();
-    sc.materials[i].brdf = Arc::new(DispersiveLobe { terms: [Term::lambda_inside("lobe")] });
-    let plan = Plan::build(&sc);
+    sc.materials[i].recipe = Recipe::new(&DISPERSIVE, Vec::new(), Location::default()).unwrap();
+    let plan = Plan::build(&sc).unwrap();
     let TermHow::Quadrature { k, sweep_de } = plan.materials[i].terms[0].how else {
         panic!("{:?}", plan.materials[i].terms[0].how)
     };
@@ -277,10 +292,10 @@ fn lambda_inside_terms_get_a_swept_node_count_meeting_the_target() {
 fn plan_is_a_pure_function_of_the_scene() {
     let a = parse(&scene_with("model = \"lambert\""));
     let b = parse(&scene_with("model = \"lambert\""));
-    assert_eq!(Plan::build(&a).hash, Plan::build(&b).hash);
+    assert_eq!(Plan::build(&a).unwrap().hash, Plan::build(&b).unwrap().hash);
     let mut c = parse(&scene_with("model = \"lambert\""));
     c.settings.spectral = SpectralMode::Grid { step: 5 };
-    assert_ne!(Plan::build(&a).hash, Plan::build(&c).hash);
+    assert_ne!(Plan::build(&a).unwrap().hash, Plan::build(&c).unwrap().hash);
 }
 
 /// Tiny deterministic generator for the randomised tests.
@@ -333,7 +348,7 @@ fn shadow_rule_is_conservative_on_random_scenes() {
             }
         }
         let sc = parse(&t);
-        let plan = Plan::build(&sc);
+        let plan = Plan::build(&sc).unwrap();
         skipped_total += plan.shadows.iter().flatten().filter(|b| !**b).count();
         let out = render(&sc);
         let world = render::world::build(&sc).unwrap();
@@ -392,7 +407,7 @@ fn conductor_tables_meet_their_bound_at_random_points() {
 fn plan_states_the_tessellation_of_flat_and_gouraud_spheres() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/shading.toml");
     let sc = scene::load(&path).unwrap();
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc).unwrap();
     assert_eq!(plan.sphere_segments, Some(12));
     let text = prism::plan::print::to_text(&plan);
     assert!(text.contains("shading per object: phong, flat, gouraud, phong"), "{text}");
@@ -457,7 +472,7 @@ fn capsule_rule_skips_exactly_outside_the_capsule() {
                      [[objects]]\nshape = \"sphere\"\ncenter = [{}, {}, {}]\nradius = {rb}\nmaterial = \"m\"\n",
                     ca.x, ca.y, ca.z, cb.x, cb.y, cb.z
                 );
-                let plan = Plan::build(&parse(&text));
+                let plan = Plan::build(&parse(&text)).unwrap();
                 assert_eq!(
                     plan.shadows[0][0],
                     want,
@@ -477,7 +492,7 @@ fn htsg_plan_names_the_path_of_each_of_its_three_terms() {
     let sc = parse(&scene_with(
         "model = \"htsg\"\nmetal = \"Cu\"\nsigma0_um = 0.1\ntau_um = 1.0\ndiffuse_albedo = \"400:0.1, 700:0.3\"",
     ));
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc).unwrap();
     let ball = plan.materials.iter().find(|m| m.name == "ball").unwrap();
     assert_eq!(ball.terms.len(), 2);
     assert_eq!(ball.terms[0].name, "directional-diffuse");
@@ -497,7 +512,7 @@ fn htsg_plan_names_the_path_of_each_of_its_three_terms() {
     // a light with a radius renders the spike, for that light only
     let mut sc2 = sc.clone();
     sc2.lights.push(sc2.lights[0].clone().with_radius(0.1).unwrap());
-    let p2 = Plan::build(&sc2);
+    let p2 = Plan::build(&sc2).unwrap();
     let d2 = p2.materials.iter().find(|m| m.name == "ball").unwrap().delta.clone().unwrap();
     let n = sc2.lights.len() - 1;
     assert!(d2.rendered && d2.lights == [n], "{d2:?}");
@@ -550,7 +565,7 @@ type = "environment"
 luminous_scale = 0.2
 "#;
     let sc = scene::toml_format::parse("s.toml", text, std::path::Path::new(".")).unwrap();
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc).unwrap();
     let t = prism::plan::print::to_text(&plan);
     for want in [
         "light 0 (area sphere, one-sided): uniform in the subtended cone (solid angle)",
@@ -568,7 +583,7 @@ luminous_scale = 0.2
     let point = text.split("[[lights]]").next().unwrap().to_string()
         + "[[lights]]\ntype = \"point\"\nposition = [0, 3, 0]\nintensity_scale = 1\n";
     let sc = scene::toml_format::parse("s.toml", &point, std::path::Path::new(".")).unwrap();
-    let j = prism::plan::print::to_json(&Plan::build(&sc), false);
+    let j = prism::plan::print::to_json(&Plan::build(&sc).unwrap(), false);
     assert!(j.get("sampled_lights").is_none() && j.get("brdf_sampling").is_none());
 }
 
@@ -592,7 +607,7 @@ fn plan_states_each_lights_strategy_and_what_is_precomputed() {
          [[lights]]\ntype = \"envmap\"\nfile = \"{fx}/sky_sun.exr\"\n"
     );
     let sc = scene::toml_format::parse("s.toml", &text, std::path::Path::new(".")).unwrap();
-    let t = prism::plan::print::to_text(&Plan::build(&sc));
+    let t = prism::plan::print::to_text(&Plan::build(&sc).unwrap());
     let radiance = "precomputed: the XYZ of its radiance (1 nm sum) for camera rays";
     for want in [
         "light 0 (area rectangle, one-sided): uniform in solid angle (spherical rectangle, Ureña et al. 2013), pdf 1/S",
@@ -617,7 +632,7 @@ fn plan_states_each_lights_strategy_and_what_is_precomputed() {
     let only_map = text.split("[[lights]]").next().unwrap().to_string()
         + &format!("[[lights]]\ntype = \"envmap\"\nfile = \"{fx}/sky_sun.exr\"\n");
     let sc = scene::toml_format::parse("s.toml", &only_map, std::path::Path::new(".")).unwrap();
-    let t = prism::plan::print::to_text(&Plan::build(&sc));
+    let t = prism::plan::print::to_text(&Plan::build(&sc).unwrap());
     let mirror = t.lines().find(|l| l.contains("delta lobe:")).expect("the mirror's delta line");
     assert!(mirror.contains("then lookups in an environment map's spectral basis tables"), "{mirror}");
     assert!(!mirror.contains("per light shape"), "{mirror}");
@@ -626,7 +641,7 @@ fn plan_states_each_lights_strategy_and_what_is_precomputed() {
 #[test]
 fn no_material_reads_uv_so_the_plan_skips_it() {
     let sc = parse(&scene_with("model = \"lambert\"\nalbedo = 0.5"));
-    let p = Plan::build(&sc);
+    let p = Plan::build(&sc).unwrap();
     assert_eq!(p.hit_needs, prism::geometry::HitNeeds { uv: false });
     let text = prism::plan::print::to_text(&p);
     assert!(text.contains("hit record: uv skipped"), "{text}");
@@ -640,7 +655,7 @@ fn no_material_reads_uv_so_the_plan_skips_it() {
 fn no_spike_table_for_a_mirror_under_an_environment_map() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/mirror_envmap.toml");
     let sc = scene::load(std::path::Path::new(path)).unwrap();
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc).unwrap();
     let pre = prism::plan::precompute::Precomputed::new(&plan, &sc).unwrap();
     let mirrors: Vec<usize> =
         (0..sc.materials.len()).filter(|&m| plan.materials[m].delta.is_some()).collect();

@@ -160,7 +160,7 @@ fn check(sc: &Scene, spec: &LightSpec, with_ambient: bool) -> f64 {
     let intensity: Vec<f64> = (0..N_1NM).map(|i| spec.intensity(LAMBDA_MIN + i as f64)).collect();
     let out = render::render(sc, &RenderOptions::default()).unwrap();
     let world = render::world::build(sc).unwrap();
-    let plan = prism::plan::Plan::build(sc);
+    let plan = prism::plan::Plan::build(sc).unwrap();
     let ctx = Context::new(sc, &world, &plan).unwrap();
     let lambdas: Vec<f32> = (0..N_1NM).map(|i| (LAMBDA_MIN + i as f64) as f32).collect();
     let mut worst: f64 = 0.0;

@@ -214,7 +214,7 @@ fn every_mode_renders_the_mirrored_map_and_auto_is_the_1nm_sum() {
         assert!((got.y / centre.y - 1.0).abs() < 0.03 && rel.abs() < 0.03, "{mode}: {got} vs {centre}");
     }
     // the plan says what the mirror reads
-    let plan = prism::plan::Plan::build(&a_scene(&light));
+    let plan = prism::plan::Plan::build(&a_scene(&light)).unwrap();
     let text = prism::plan::print::to_text(&plan);
     assert!(text.contains("1 mirror delta lobe(s)"), "{text}");
     std::fs::remove_dir_all(&d).unwrap();

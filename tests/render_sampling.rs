@@ -50,10 +50,10 @@ fn check_pixels(modes: &[(SpectralMode, u32, u64)]) {
         let mut sc = base.clone();
         sc.settings.spp = spp;
         sc.settings.spectral = mode;
-        let plan = Plan::build(&sc);
+        let plan = Plan::build(&sc).unwrap();
         let mut exact_sc = sc.clone();
         exact_sc.settings.spectral = SpectralMode::Grid { step: 1 };
-        let exact_plan = Plan::build(&exact_sc);
+        let exact_plan = Plan::build(&exact_sc).unwrap();
         let (mut s1, mut s2) = (vec![DVec3::ZERO; pixels.len()], vec![DVec3::ZERO; pixels.len()]);
         let mut exact = vec![DVec3::ZERO; pixels.len()];
         for r in 0..runs {

@@ -93,7 +93,7 @@ fn mirror_miss(sc: &Scene, h: f64, r: f64) -> Vec<f64> {
 /// The closed form: XYZ of ρ_s(x, λ)·I0·D65(λ)/(π r²) on the 1 nm grid (Σ L cmf / Σȳ).
 fn spike_closed_form(sc: &Scene, x: f64, r: f64) -> DVec3 {
     let d65 = illuminant_spectrum("D65").unwrap();
-    let rho = sc.materials[0].brdf.specular_delta().unwrap();
+    let rho = sc.materials[0].recipe.create().unwrap().specular_delta().unwrap();
     let cmf = Observer::Cie1931_2.cmf();
     let mut acc = DVec3::ZERO;
     for i in 0..N_1NM {
@@ -174,16 +174,16 @@ fn spike_radiance_does_not_fall_off_with_distance_and_matches_per_wavelength() {
     let sc = spike_scene(0.0, 2.0, 0.25, "grid:1");
     let sc0 = spike_scene(0.0, 2.0, 0.0, "grid:1");
     let ctx_world = prism::render::world::build(&sc).unwrap();
-    let plan = prism::plan::Plan::build(&sc);
+    let plan = prism::plan::Plan::build(&sc).unwrap();
     let ctx = Context::new(&sc, &ctx_world, &plan).unwrap();
     let w0 = prism::render::world::build(&sc0).unwrap();
-    let plan0 = prism::plan::Plan::build(&sc0);
+    let plan0 = prism::plan::Plan::build(&sc0).unwrap();
     let ctx0 = Context::new(&sc0, &w0, &plan0).unwrap();
     let lambda = [400.0f32, 550.0, 700.0];
     let l1 = ctx.spectral_radiance(W / 2, W / 2, 0, &lambda).unwrap();
     let l0 = ctx0.spectral_radiance(W / 2, W / 2, 0, &lambda).unwrap();
     let d65 = illuminant_spectrum("D65").unwrap();
-    let rho = sc.materials[0].brdf.specular_delta().unwrap();
+    let rho = sc.materials[0].recipe.create().unwrap().specular_delta().unwrap();
     for k in 0..3 {
         let l = lambda[k] as f64;
         let want = rho.eval(1.0, l) * I0 * d65.eval(l) / (std::f64::consts::PI * 0.0625);
@@ -231,7 +231,7 @@ fn every_spectral_mode_renders_the_same_spike() {
 
 #[test]
 fn the_plan_says_whether_the_spike_is_rendered() {
-    let with = prism::plan::Plan::build(&spike_scene(0.0, 2.0, 0.5, "auto"));
+    let with = prism::plan::Plan::build(&spike_scene(0.0, 2.0, 0.5, "auto")).unwrap();
     let d = with.materials[0].delta.as_ref().unwrap();
     assert!(d.rendered && d.lights == [0], "{d:?}");
     assert!(d.reason.contains("spike seen in the mirror direction of lights with a radius"), "{}", d.reason);
@@ -239,7 +239,7 @@ fn the_plan_says_whether_the_spike_is_rendered() {
     assert!(text.contains("a lookup in an XYZ(x) table of ρ_s per light shape"), "{text}");
     let json = prism::plan::print::to_json(&with, true);
     assert_eq!(json["materials"][0]["specular_delta"]["rendered"], true);
-    let without = prism::plan::Plan::build(&spike_scene(0.0, 2.0, 0.0, "auto"));
+    let without = prism::plan::Plan::build(&spike_scene(0.0, 2.0, 0.0, "auto")).unwrap();
     let d = without.materials[0].delta.as_ref().unwrap();
     assert!(!d.rendered && d.lights.is_empty() && d.reason.starts_with("spike not rendered (delta × delta)"));
     assert_ne!(with.hash, without.hash);

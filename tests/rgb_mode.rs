@@ -227,6 +227,7 @@ fn rgb_point_samples_every_spectrum_at_650_550_450() {
             k: Spectrum::Constant(cu.k.eval(lanes[c])),
         };
         let given = sc.materials[0]
+            .recipe
             .params
             .iter()
             .map(|(n, v)| match v {
@@ -268,7 +269,8 @@ fn term_path_equals_eval_lanes_for_every_rebuilt_brdf() {
     let mut checked = 0;
     for sc in [&default, &copper] {
         for point in [false, true] {
-            let data = RgbData::new(sc, &RgbPlan::new(sc, point)).unwrap();
+            let brdfs: Vec<_> = sc.materials.iter().map(|m| m.recipe.create().unwrap()).collect();
+            let data = RgbData::new(sc, &RgbPlan::new(sc, &brdfs, point)).unwrap();
             for m in 0..sc.materials.len() {
                 let (brdf, terms) = data.material_brdf(m);
                 let mut u = 0.5f64;

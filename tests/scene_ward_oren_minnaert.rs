@@ -72,7 +72,7 @@ fn scenes_build_the_models_and_plan_every_term_separable() {
     for (name, mat, terms) in MATERIALS {
         let sc = scene::toml_format::parse("t.toml", &scene_text(mat), std::path::Path::new("."))
             .unwrap_or_else(|e| panic!("{name}: {e}"));
-        let plan = Plan::build(&sc);
+        let plan = Plan::build(&sc).unwrap();
         let ball = plan.materials.iter().find(|m| m.name == "ball").unwrap();
         let got: Vec<&str> = ball.terms.iter().map(|t| t.name).collect();
         assert_eq!(&got, terms, "{name}");

@@ -80,7 +80,7 @@ fn gouraud_converges_to_phong_at_least_3x_per_4x_refinement() {
 fn flat_shading_is_constant_per_face() {
     let sc = sphere_scene("segments = 10\nshading = \"flat\"", "");
     let world = render::world::build(&sc).unwrap();
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc).unwrap();
     let ctx = Context::new(&sc, &world, &plan).unwrap();
     let (mut scratch, mut c) = (ctx.scratch(), Default::default());
     let mut faces: HashMap<u32, DVec3> = HashMap::new();
@@ -113,7 +113,7 @@ fn gouraud_equals_the_vertex_values_at_vertices() {
         );
         assert_eq!(sc.objects[0].shading_mode(&sc.settings), ShadingMode::Gouraud);
         let world = render::world::build(&sc).unwrap();
-        let plan = Plan::build(&sc);
+        let plan = Plan::build(&sc).unwrap();
         let ctx = Context::new(&sc, &world, &plan).unwrap();
         let mesh = world.mesh(0).unwrap();
         let mut nonzero = 0;
@@ -198,7 +198,7 @@ material = "m"
     // pixel-centre values of the camera rays that hit the Gouraud sphere (object 0)
     let values = |sc: &Scene| -> Vec<Option<(DVec3, DVec3)>> {
         let world = render::world::build(sc).unwrap();
-        let plan = Plan::build(sc);
+        let plan = Plan::build(sc).unwrap();
         let ctx = Context::new(sc, &world, &plan).unwrap();
         let (mut scratch, mut c) = (ctx.scratch(), Default::default());
         let mut out = Vec::new();

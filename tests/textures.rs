@@ -168,14 +168,14 @@ fn a_minified_checkerboard_filters_to_grey_without_aliasing() {
 #[test]
 fn the_plan_and_counters_change_as_predicted_when_a_texture_is_added() {
     let plain = scene(&flat("0.5", "auto"));
-    let plan = prism::plan::Plan::build(&plain);
+    let plan = prism::plan::Plan::build(&plain).unwrap();
     assert!(plan.textures.is_empty() && !plan.reads_uv(0));
     assert!(prism::plan::print::to_text(&plan).contains("textures: none (no texture work"));
     let out = run(&plain);
     assert_eq!(out.stats.texture, Default::default(), "a scene without textures did texture work");
 
     let textured = scene(&flat(r#"{ texture = "quad4.png" }"#, "auto"));
-    let plan_t = prism::plan::Plan::build(&textured);
+    let plan_t = prism::plan::Plan::build(&textured).unwrap();
     assert!(plan_t.reads_uv(0));
     let text = prism::plan::print::to_text(&plan_t);
     // 4×4 + 2×2 + 1×1 texels, one light shape, 24 bytes each

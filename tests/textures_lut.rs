@@ -103,7 +103,7 @@ fn the_plan_and_counters_follow_the_budget() {
     // quad4.png with MIP levels: 16 + 4 + 1 texels; two light shapes
     let albedo = r#"{ texture = "quad4.png" }"#;
     let a = scene(&flat(albedo, ""));
-    let plan_a = prism::plan::Plan::build(&a);
+    let plan_a = prism::plan::Plan::build(&a).unwrap();
     assert!(plan_a.texture_lut.is_none());
     let text = prism::plan::print::to_text(&plan_a);
     assert!(
@@ -117,7 +117,7 @@ fn the_plan_and_counters_follow_the_budget() {
     // a budget of 996 B, short of the 1008 B of per-texel XYZ: the tables take over
     let b = scene(&flat(albedo, "texture_budget_mib = 0.00095"));
     assert_eq!(b.settings.texture_budget_bytes, 996);
-    let plan_b = prism::plan::Plan::build(&b);
+    let plan_b = prism::plan::Plan::build(&b).unwrap();
     let l = plan_b.texture_lut.as_ref().expect("the tables");
     assert_eq!(
         (l.tables, l.table_bytes, l.texel_bytes, l.per_texel_bytes),
@@ -140,8 +140,8 @@ fn the_plan_and_counters_follow_the_budget() {
 
     // a checkerboard keeps per-texel XYZ under any budget; other modes build no table
     let c = scene(&flat(r#"{ checkerboard = { color0 = 0.2, color1 = 0.7 } }"#, "texture_budget_mib = 0"));
-    assert!(prism::plan::Plan::build(&c).texture_lut.is_none());
+    assert!(prism::plan::Plan::build(&c).unwrap().texture_lut.is_none());
     assert_eq!(run(&c).stats.texture.texels_precomputed, 2);
     let g = scene(&flat(albedo, "texture_budget_mib = 0\nspectral = \"grid:5\""));
-    assert!(prism::plan::Plan::build(&g).texture_lut.is_none());
+    assert!(prism::plan::Plan::build(&g).unwrap().texture_lut.is_none());
 }

@@ -46,6 +46,7 @@ pub mod oren_nayar;
 pub mod phong;
 pub mod plastic;
 pub mod poulin_fournier;
+pub mod recipe;
 pub mod registry;
 pub mod roughplastic;
 pub mod sampling;
@@ -62,6 +63,7 @@ use glam::Vec3;
 
 use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
 
+pub use recipe::{Recipe, SpectrumRole};
 pub use registry::{
     MetalUse, ModelInfo, ParamDefault, ParamKind, ParamSpec, ParamValue, Params, lookup, models,
 };

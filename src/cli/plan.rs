@@ -28,7 +28,7 @@ pub fn run(a: PlanArgs) -> Result<(), Error> {
         sc.settings.spectral = SpectralMode::parse(m).map_err(|e| Error::Input(e.in_file("--spectral")))?;
     }
     let bins = a.spectral_exr.grid()?;
-    let plan = Plan::build(&sc);
+    let plan = Plan::build(&sc)?;
     if let Some(g) = &bins {
         prism::render::spectral_film::check(&sc, g)?;
     }

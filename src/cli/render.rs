@@ -105,20 +105,10 @@ pub fn run(a: RenderArgs) -> Result<(), Error> {
     check_flags(&a, dest.format)?;
     let outputs = check_outputs(&a)?;
     let t = Instant::now();
-    // what a scene's models precompute at load (roughplastic's coating integrals) runs on
-    // `--threads` threads, as the render does
-    let load_pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(prism::limits::cap_threads(a.threads).0.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::Internal(format!("thread pool: {e}")))?;
-    let (mut sc, notes) = load_pool.install(|| a.input.load())?;
-    drop(load_pool);
+    let (mut sc, notes) = a.input.load()?;
     output::paths::check_distinct(&outputs, &super::inputs_of(&a.input.scene, &sc))?;
     notes.iter().filter(|_| !a.quiet).for_each(|n| eprintln!("note: {n}"));
     prism::render::warnings::before(&sc).iter().for_each(|w| eprintln!("warning: {w}"));
-    if !a.quiet {
-        delta_notes(&sc);
-    }
     let load_s = t.elapsed().as_secs_f64();
     apply_overrides(&a, &mut sc)?;
     if let Some(g) = &bins {
@@ -185,20 +175,6 @@ fn check_flags(a: &RenderArgs, format: Format) -> Result<(), Error> {
     Ok(())
 }
 
-/// A note per material whose specular delta lobe no light in the scene can show.
-fn delta_notes(sc: &prism::scene::Scene) {
-    for m in &sc.materials {
-        let Some(d) = prism::plan::delta_plan(sc, m.brdf.as_ref()) else { continue };
-        if d.some_not_rendered(sc.lights.len()) {
-            eprintln!(
-                "note: material `{}` ({}): its specular delta lobe is not rendered for lights without a radius (delta × delta; give a point light `radius_m` to see the spike)",
-                m.name,
-                m.brdf.id()
-            );
-        }
-    }
-}
-
 /// The command line's `--spp`, `--spectral`, `--seed`, size, thread and tile overrides.
 fn apply_overrides(a: &RenderArgs, sc: &mut prism::scene::Scene) -> Result<(), Error> {
     if let Some(spp) = a.spp {
@@ -241,6 +217,9 @@ fn render_scene(
     let out = render::render_with_bins(sc, &opts, bins)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
+    }
+    if !a.quiet {
+        out.notes.iter().for_each(|n| eprintln!("note: {n}"));
     }
     prism::render::warnings::after(sc, &out.stats).iter().for_each(|w| eprintln!("warning: {w}"));
     Ok(out)

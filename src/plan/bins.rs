@@ -288,9 +288,9 @@ impl BinPrecomputed {
         let per_shape = grid.n as u64 * 8;
         let nodes_in = grid.nodes().count() as u64;
         let mut terms = Vec::new();
-        for m in &scene.materials {
+        for brdf in &plan.brdfs {
             let mut mt = Vec::new();
-            for term in m.brdf.terms() {
+            for term in brdf.terms() {
                 mt.push(match &term.factor {
                     SpectralFactor::Spectrum(s) => {
                         st.tables += shapes.len() as u64;
@@ -325,7 +325,7 @@ impl BinPrecomputed {
         }
         let mut ambient = Vec::new();
         for (mi, m) in scene.materials.iter().enumerate() {
-            ambient.push(match (&scene.ambient, m.ambient_coefficient()) {
+            ambient.push(match (&scene.ambient, m.ambient_coefficient(plan.brdfs[mi].as_ref())) {
                 (Some(a), Some(ka)) if plan.materials[mi].ambient => {
                     st.tables += 1;
                     st.bytes += per_shape;

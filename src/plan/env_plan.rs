@@ -42,7 +42,7 @@ pub fn describe(scene: &Scene, plan: &mut Plan) {
             _ if plan.rgb.is_some() => {
                 s += "; samples use the bilinear texel RGB × scale (Mitsuba's RGB variants)";
             }
-            SpectralMode::Auto => s += &auto_text(scene, plan, light, map),
+            SpectralMode::Auto => s += &auto_text(plan, light, map),
             SpectralMode::Grid { .. } | SpectralMode::Quadrature { .. } => {
                 s += "; samples evaluate the BRDF at the mode's nodes × S̄(λ)·f̄ there";
             }
@@ -56,7 +56,7 @@ pub fn describe(scene: &Scene, plan: &mut Plan) {
 }
 
 /// The `auto` part: per term kind, what it uses.
-fn auto_text(scene: &Scene, plan: &Plan, light: &Light, map: &crate::scene::envmap::EnvMap) -> String {
+fn auto_text(plan: &Plan, light: &Light, map: &crate::scene::envmap::EnvMap) -> String {
     let shape = &light.shape.values_1nm;
     let n = map.texels.len();
     let mut separable = 0;
@@ -64,7 +64,7 @@ fn auto_text(scene: &Scene, plan: &Plan, light: &Light, map: &crate::scene::envm
     let mut rules = Vec::new();
     for (mi, mp) in plan.materials.iter().enumerate() {
         for (ti, tp) in mp.terms.iter().enumerate() {
-            match (&tp.how, &scene.materials[mi].brdf.terms()[ti].factor) {
+            match (&tp.how, &plan.brdfs[mi].terms()[ti].factor) {
                 (TermHow::Separable, _) => separable += 1,
                 (TermHow::Table, SpectralFactor::OfScalar(f)) => tables.push(f.clone()),
                 (TermHow::Quadrature { k, .. }, _) => rules.push(*k),
@@ -72,11 +72,11 @@ fn auto_text(scene: &Scene, plan: &Plan, light: &Light, map: &crate::scene::envm
             }
         }
     }
-    let mirrors: Vec<_> = scene
-        .materials
+    let mirrors: Vec<_> = plan
+        .brdfs
         .iter()
         .zip(&plan.materials)
-        .filter_map(|(m, mp)| mp.delta.as_ref().filter(|d| d.rendered).and(m.brdf.specular_delta()))
+        .filter_map(|(b, mp)| mp.delta.as_ref().filter(|d| d.rendered).and(b.specular_delta()))
         .collect();
     let mut s = String::new();
     if separable > 0 {

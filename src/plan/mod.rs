@@ -34,8 +34,11 @@ pub mod sweep;
 pub mod table;
 pub mod textures;
 
-use crate::brdf::SpectralFactor;
+use std::sync::Arc;
+
+use crate::brdf::{Brdf, SpectralFactor};
 use crate::colour::Observer;
+use crate::error::InputError;
 use crate::scene::{Scene, ShapeDesc, SpectralMode};
 
 pub use precompute::{Precompute, Precomputed};
@@ -260,20 +263,36 @@ pub struct Plan {
     pub texture_budget: u64,
     /// FNV-1a 64 of the canonical JSON description (hex).
     pub hash: String,
+    /// Each material's BRDF, created once from its recipe (pbrt-v4's `Material::Create`), in
+    /// scene order: the plan reads their declared terms, the estimator and the integrator
+    /// evaluate them (the rgb modes create their own from the reduced recipes).
+    pub brdfs: Vec<Arc<dyn Brdf>>,
 }
 
 impl Plan {
-    /// Plan `scene` for its spectral mode.
-    pub fn build(scene: &Scene) -> Plan {
+    /// Plan `scene` for its spectral mode. Errors are the materials' (checks across a recipe's
+    /// parameters, placed where the material was declared).
+    pub fn build(scene: &Scene) -> Result<Plan, InputError> {
         Self::build_for(scene, scene.settings.spectral)
     }
 
     /// Plan `scene` as if its spectral mode were `mode`.
-    pub fn build_for(scene: &Scene, mode: SpectralMode) -> Plan {
+    pub fn build_for(scene: &Scene, mode: SpectralMode) -> Result<Plan, InputError> {
+        let brdfs = scene.materials.iter().map(|m| m.recipe.create()).collect::<Result<_, _>>()?;
+        Ok(Self::with_brdfs(scene, mode, brdfs))
+    }
+
+    /// Plan `scene` in `mode` with its materials' BRDFs already created (`brdfs`, in scene
+    /// order, as another plan of the same scene holds them).
+    pub fn with_brdfs(scene: &Scene, mode: SpectralMode, brdfs: Vec<Arc<dyn Brdf>>) -> Plan {
         let (shapes, light_shape) = light_shapes(scene);
         let mut sweep_evals = 0;
-        let materials =
-            scene.materials.iter().map(|m| material_plan(scene, m, mode, &mut sweep_evals)).collect();
+        let materials = scene
+            .materials
+            .iter()
+            .zip(&brdfs)
+            .map(|(m, b)| material_plan(scene, m, b.as_ref(), mode, &mut sweep_evals))
+            .collect();
         let mut plan = Plan {
             source: scene.source.clone(),
             mode,
@@ -299,7 +318,7 @@ impl Plan {
             quadrature_target_de: QUADRATURE_TARGET_DE,
             sweep_per_wavelength_evaluations: sweep_evals,
             rgb: match mode {
-                SpectralMode::Rgb { point_samples } => Some(rgb::RgbPlan::new(scene, point_samples)),
+                SpectralMode::Rgb { point_samples } => Some(rgb::RgbPlan::new(scene, &brdfs, point_samples)),
                 _ => None,
             },
             sampled_lights: SampledLightPlan::for_scene(scene),
@@ -308,14 +327,14 @@ impl Plan {
             texture_lut: None,
             texture_budget: scene.settings.texture_budget_bytes,
             hash: String::new(),
+            brdfs,
         };
         env_plan::describe(scene, &mut plan);
         plan.texture_lut = textures::lut_plan(scene, plan.shapes.len(), mode);
         plan.textures =
             textures::for_scene(scene, &plan.materials, plan.shapes.len(), mode, plan.texture_lut.is_some());
         if !plan.sampled_lights.is_empty() {
-            plan.brdf_sampling =
-                scene.materials.iter().map(|m| m.brdf.sampler().map(|b| b.describe())).collect();
+            plan.brdf_sampling = plan.brdfs.iter().map(|b| b.sampler().map(|s| s.describe())).collect();
         }
         plan.hash = format!("{:016x}", fnv1a(print::to_json(&plan, false).to_string().as_bytes()));
         plan
@@ -363,11 +382,11 @@ fn light_shapes(scene: &Scene) -> (Vec<ShapeEntry>, Vec<usize>) {
 fn material_plan(
     scene: &Scene,
     m: &crate::scene::Material,
+    brdf: &dyn Brdf,
     mode: SpectralMode,
     sweep_evals: &mut u64,
 ) -> MaterialPlan {
-    let terms = m
-        .brdf
+    let terms = brdf
         .terms()
         .iter()
         .enumerate()
@@ -387,8 +406,7 @@ fn material_plan(
                     SpectralFactor::Spectrum(_) => TermHow::Separable,
                     SpectralFactor::OfScalar(_) => TermHow::Table,
                     SpectralFactor::LambdaInside => {
-                        let (k, de, evals) =
-                            sweep::choose_nodes(m.brdf.as_ref(), t, scene, QUADRATURE_TARGET_DE);
+                        let (k, de, evals) = sweep::choose_nodes(brdf, t, scene, QUADRATURE_TARGET_DE);
                         *sweep_evals += evals;
                         TermHow::Quadrature { k, sweep_de: de }
                     }
@@ -397,9 +415,10 @@ fn material_plan(
             TermPlan { name: term.name, how, factor }
         })
         .collect();
-    let ambient = scene.ambient.is_some() && m.ambient_coefficient().is_some_and(|k| k.max_visible() > 0.0);
-    let delta = delta_plan(scene, m.brdf.as_ref());
-    MaterialPlan { name: m.name.clone(), model: m.brdf.id(), terms, ambient, delta }
+    let ambient =
+        scene.ambient.is_some() && m.ambient_coefficient(brdf).is_some_and(|k| k.max_visible() > 0.0);
+    let delta = delta_plan(scene, brdf);
+    MaterialPlan { name: m.name.clone(), model: brdf.id(), terms, ambient, delta }
 }
 
 /// FNV-1a, 64 bit.

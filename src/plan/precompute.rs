@@ -84,7 +84,7 @@ impl Precomputed {
         };
         let mut terms = Vec::new();
         for (mi, mp) in plan.materials.iter().enumerate() {
-            let brdf = &scene.materials[mi].brdf;
+            let brdf = &plan.brdfs[mi];
             let mut mt = Vec::new();
             for (ti, tp) in mp.terms.iter().enumerate() {
                 let term = &brdf.terms()[ti];
@@ -113,7 +113,7 @@ impl Precomputed {
             terms.push(mt);
         }
         let ambient = ambient(plan, scene, &mut stats);
-        let spikes = spikes(plan, scene, &shape_values, &mut stats);
+        let spikes = spikes(plan, &shape_values, &mut stats);
         Ok(Precomputed { terms, ambient, spikes, stats })
     }
 }
@@ -176,7 +176,7 @@ fn rules(k: usize, plan: &Plan, scene: &Scene, stats: &mut Precompute) -> Result
 fn ambient(plan: &Plan, scene: &Scene, stats: &mut Precompute) -> Vec<Option<DVec3>> {
     let mut ambient = Vec::new();
     for (mi, m) in scene.materials.iter().enumerate() {
-        ambient.push(match (&scene.ambient, m.ambient_coefficient()) {
+        ambient.push(match (&scene.ambient, m.ambient_coefficient(plan.brdfs[mi].as_ref())) {
             (Some(a), Some(ka)) if plan.materials[mi].ambient => {
                 let la: Vec<f64> = (0..N_1NM).map(|i| a.radiance.eval(LAMBDA_MIN + i as f64)).collect();
                 stats.tables += 1;
@@ -192,16 +192,11 @@ fn ambient(plan: &Plan, scene: &Scene, stats: &mut Precompute) -> Vec<Option<DVe
 
 /// Per material and light shape, the XYZ(x) table of its mirror delta lobe ρ_s where the plan
 /// renders it under a light of that shape.
-fn spikes(
-    plan: &Plan,
-    scene: &Scene,
-    shape_values: &[&[f64]],
-    stats: &mut Precompute,
-) -> Vec<Vec<Option<Arc<XyzTable>>>> {
+fn spikes(plan: &Plan, shape_values: &[&[f64]], stats: &mut Precompute) -> Vec<Vec<Option<Arc<XyzTable>>>> {
     let mut spikes = Vec::new();
-    for (mi, m) in scene.materials.iter().enumerate() {
+    for (mi, b) in plan.brdfs.iter().enumerate() {
         let mut per_shape = vec![None; plan.shapes.len()];
-        if let (Some(dp), Some(f)) = (&plan.materials[mi].delta, m.brdf.specular_delta()) {
+        if let (Some(dp), Some(f)) = (&plan.materials[mi].delta, b.specular_delta()) {
             // an environment map's mirror ray reads the map's basis tables (`plan::env_basis`)
             for &li in dp.lights.iter().filter(|li| !dp.map_lights.contains(li)) {
                 let si = plan.light_shape[li];

@@ -39,11 +39,12 @@
 //! Every spectrum (η, k, albedos, lights, ambient) is sampled at 650, 550 and 450 nm: the naive
 //! reduction, for comparison with the CIE-projected one above.
 
+use std::cell::RefCell;
 use std::sync::Arc;
 
 use glam::{DMat3, DVec3};
 
-use crate::brdf::{ParamKind, ParamValue};
+use crate::brdf::{Brdf, Recipe};
 use crate::colour::Observer;
 use crate::scene::{Material, Scene};
 use crate::spectrum::{ComplexIor, LAMBDA_MIN, OutOfRange, Spectrum, Tabulated};
@@ -207,8 +208,8 @@ fn fmt_rgb(c: DVec3) -> String {
 pub struct RgbPlan {
     /// `rgb:point` (sample at 650/550/450 nm) rather than `rgb`.
     pub point: bool,
-    /// Per material: its parameters with every spectrum and metal reduced to lane spectra.
-    pub materials: Vec<Vec<(String, ParamValue)>>,
+    /// Per material: its recipe with every spectrum and metal reduced to lane spectra.
+    pub materials: Vec<Recipe>,
     /// Linear sRGB of each light's normalised shape (× `scale` = I_rgb or E_rgb).
     pub lights: Vec<DVec3>,
     /// k_a ⊙ L_a per material (`None`: no ambient contribution).
@@ -223,7 +224,8 @@ pub struct RgbPlan {
 
 impl RgbPlan {
     /// Reduce every spectral input of `scene`.
-    pub fn new(scene: &Scene, point: bool) -> RgbPlan {
+    /// `brdfs` are the materials' spectral instances (their diffuse albedo is the default k_a).
+    pub fn new(scene: &Scene, brdfs: &[Arc<dyn Brdf>], point: bool) -> RgbPlan {
         let mut plan = RgbPlan {
             point,
             materials: Vec::new(),
@@ -234,8 +236,8 @@ impl RgbPlan {
             reduction_evaluations: 0,
         };
         for m in &scene.materials {
-            let params = plan.reduce_params(m);
-            plan.materials.push(params);
+            let recipe = plan.reduce_recipe(m);
+            plan.materials.push(recipe);
         }
         for (i, l) in scene.lights.iter().enumerate() {
             let r = reduce(&l.shape.spectrum, Reduction::Emitter, point);
@@ -247,8 +249,8 @@ impl RgbPlan {
             plan.note("ambient radiance L_a".to_string(), &r);
             r.rgb
         });
-        for m in &scene.materials {
-            let a = match (la, m.ambient_coefficient()) {
+        for (m, brdf) in scene.materials.iter().zip(brdfs) {
+            let a = match (la, m.ambient_coefficient(brdf.as_ref())) {
                 (Some(la), Some(ka)) => {
                     let r = reduce(&ka, Reduction::Reflectance { bounded: true }, point);
                     plan.note(format!("{}.k_a", m.name), &r);
@@ -282,40 +284,40 @@ impl RgbPlan {
         ));
     }
 
-    /// Material `m`'s parameters with every spectrum reduced by its role (bounded when the
+    /// Material `m`'s recipe with every spectrum reduced by its role (bounded when the
     /// parameter's range lies in [0, 1], then clamped into the range) and every metal's η and k
     /// reduced as Mitsuba reduces a conductor by name.
-    fn reduce_params(&mut self, m: &Material) -> Vec<(String, ParamValue)> {
+    fn reduce_recipe(&mut self, m: &Material) -> Recipe {
         let point = self.point;
-        let mut params = Vec::with_capacity(m.params.len());
-        for (name, value) in &m.params {
-            let spec = m.model.params.iter().find(|p| p.name == name);
-            let v = match value {
-                ParamValue::Spectrum(s) => {
-                    let (lo, hi) = spec.map_or((0.0, f64::INFINITY), |p| p.range);
-                    let bounded = spec.is_some_and(|p| p.kind == ParamKind::Spectrum && p.range.1 <= 1.0);
-                    let r = reduce(s, Reduction::Reflectance { bounded }, point);
-                    if s.as_constant().is_none() || point {
-                        self.note(format!("{}.{name}", m.name), &r);
-                    }
-                    ParamValue::Spectrum(lane_spectrum(r.rgb.clamp(DVec3::splat(lo), DVec3::splat(hi))))
+        let notes = RefCell::new(Vec::new());
+        let recipe = m.recipe.map_spectra(
+            |role, s| {
+                let r = reduce(s, Reduction::Reflectance { bounded: role.bounded }, point);
+                let (lo, hi) = role.range;
+                let lanes = lane_spectrum(r.rgb.clamp(DVec3::splat(lo), DVec3::splat(hi)));
+                if s.as_constant().is_none() || point {
+                    notes.borrow_mut().push((format!("{}.{}", m.name, role.name), r));
                 }
-                ParamValue::Metal(ior) => {
-                    let n = reduce(&ior.n, Reduction::Ior, point);
-                    let k = reduce(&ior.k, Reduction::Ior, point);
-                    self.note(format!("{}.{name} `{}` η", m.name, ior.id), &n);
-                    self.note(format!("{}.{name} `{}` k", m.name, ior.id), &k);
-                    ParamValue::Metal(Arc::new(ComplexIor {
-                        id: format!("{} as rgb", ior.id),
-                        n: lane_spectrum(n.rgb),
-                        k: lane_spectrum(k.rgb),
-                    }))
-                }
-                other => other.clone(),
-            };
-            params.push((name.clone(), v));
+                lanes
+            },
+            |name, ior| {
+                let n = reduce(&ior.n, Reduction::Ior, point);
+                let k = reduce(&ior.k, Reduction::Ior, point);
+                let reduced = ComplexIor {
+                    id: format!("{} as rgb", ior.id),
+                    n: lane_spectrum(n.rgb),
+                    k: lane_spectrum(k.rgb),
+                };
+                let mut notes = notes.borrow_mut();
+                notes.push((format!("{}.{name} `{}` η", m.name, ior.id), n));
+                notes.push((format!("{}.{name} `{}` k", m.name, ior.id), k));
+                reduced
+            },
+        );
+        for (what, r) in notes.into_inner() {
+            self.note(what, &r);
         }
-        params
+        recipe
     }
 }
 

@@ -29,6 +29,7 @@ use super::spectral::Scratch;
 use super::stats::Counters;
 use crate::brdf::sampling::BrdfSampler;
 use crate::geometry::{Frame, Hit, Ray};
+use crate::plan::Plan;
 use crate::scene::emitter::{ShapeHit, concentric_disk};
 use crate::scene::{Light, LightKind, Scene};
 use crate::spectrum::N_1NM;
@@ -71,6 +72,8 @@ pub struct ShadingPoint<'a> {
     pub wo_l: Vec3,
     /// The material index.
     pub material: usize,
+    /// The material's BRDF (the plan's instance).
+    pub brdf: &'a dyn crate::brdf::Brdf,
     /// The sample's wavelengths.
     pub wl: &'a Wavelengths,
 }
@@ -138,8 +141,8 @@ fn emits_toward(light: &Light, h: &ShapeHit, d: DVec3) -> bool {
 }
 
 impl Direct {
-    /// For `scene` (empty when it has no light with extent).
-    pub fn new(scene: &Scene) -> Direct {
+    /// For `scene` and its plan (empty when it has no light with extent).
+    pub fn new(scene: &Scene, plan: &Plan) -> Direct {
         let lights: Vec<usize> =
             scene.lights.iter().enumerate().filter(|(_, l)| l.kind.is_sampled()).map(|(i, _)| i).collect();
         if lights.is_empty() {
@@ -154,7 +157,7 @@ impl Direct {
                 xyz * (l.scale / cmf.y_sum)
             })
             .collect();
-        let samplers = scene.materials.iter().map(|m| m.brdf.sampler()).collect();
+        let samplers = plan.brdfs.iter().map(|b| b.sampler()).collect();
         let occluders = super::emitter_hits::occluding_lights(scene);
         Direct { lights, samplers, emission, occluders, env: Vec::new() }
     }
@@ -332,7 +335,7 @@ impl Direct {
         }
         g * ctx.estimator().light_xyz(
             ctx.scene,
-            LightQuery { material: pt.material, light: &lit, wo: pt.wo_l, texture: None },
+            LightQuery { material: pt.material, brdf: pt.brdf, light: &lit, wo: pt.wo_l, texture: None },
             pt.wl,
             scratch,
             counters,

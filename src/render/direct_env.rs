@@ -88,7 +88,7 @@ impl Direct {
         if !(g > 0.0 && g.is_finite()) {
             return DVec3::ZERO;
         }
-        g * env.xyz(sc, ctx.estimator(), pt, (wi, wi_l), scratch, counters)
+        g * env.xyz(ctx.estimator(), pt, (wi, wi_l), scratch, counters)
     }
 
     /// A BRDF sample (world `wi`, local `wi_l`, pdf `pb`) that left the scene: what every map
@@ -107,7 +107,7 @@ impl Direct {
             let pl = env.pdf(wi);
             let g = wi_l.z as f64 * power_heuristic(pb, pl) / pb;
             if g > 0.0 && g.is_finite() {
-                xyz += g * env.xyz(ctx.scene, ctx.estimator(), pt, (wi, wi_l), scratch, counters);
+                xyz += g * env.xyz(ctx.estimator(), pt, (wi, wi_l), scratch, counters);
             }
         }
         xyz

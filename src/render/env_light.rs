@@ -167,7 +167,7 @@ impl EnvLight {
         };
         let scale = if plan.rgb.is_some() { map.scale } else { light.scale };
         let rgb_to_xyz = crate::colour::srgb::XYZ_TO_SRGB.inverse();
-        let deltas = mirror_deltas(scene, plan);
+        let deltas = mirror_deltas(plan);
         Ok(EnvLight { map, scale, xyz1, dist, shade, stats, rgb_to_xyz, shape: light.shape.clone(), deltas })
     }
 
@@ -200,19 +200,17 @@ impl EnvLight {
     /// direction `wi`: the contribution once multiplied by `cosθ_i × MIS weight / pdf`.
     pub fn xyz(
         &self,
-        scene: &Scene,
         estimator: &Estimator,
         pt: &ShadingPoint,
         (wi, wi_l): (DVec3, Vec3),
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
-        let ShadingPoint { wo_l, material, wl, .. } = *pt;
+        let ShadingPoint { wo_l, material, brdf, wl, .. } = *pt;
         let l = self.map.lookup(wi);
         if !(l.f > 0.0) {
             return DVec3::ZERO;
         }
-        let brdf = scene.materials[material].brdf.as_ref();
         counters.shading.brdf_evaluations += 1;
         let map = &self.map;
         let xyz = match (&self.shade, wl) {
@@ -358,7 +356,7 @@ fn exact(
 ) -> Result<EnvShade, Error> {
     let observer = plan.observer;
     let n = map.texels.len() as u64;
-    let deltas = mirror_deltas(scene, plan);
+    let deltas = mirror_deltas(plan);
     let needs_basis = deltas.iter().any(Option::is_some)
         || plan.materials.iter().any(|m| m.terms.iter().any(|t| t.how == TermHow::Table));
     let basis =
@@ -372,7 +370,7 @@ fn exact(
         &shape_spectrum.ok_or_else(|| Error::Internal("envmap light missing".into()))?.shape.spectrum;
     let mut terms = Vec::new();
     for (mi, mp) in plan.materials.iter().enumerate() {
-        let brdf = &scene.materials[mi].brdf;
+        let brdf = &plan.brdfs[mi];
         let mut mt = Vec::new();
         for (ti, tp) in mp.terms.iter().enumerate() {
             let data = match (&tp.how, &brdf.terms()[ti].factor) {
@@ -439,11 +437,10 @@ fn basis_tables(
 }
 
 /// Per material, ρ_s of its mirror delta lobe where the plan renders one.
-fn mirror_deltas(scene: &Scene, plan: &Plan) -> Vec<Option<Arc<dyn ScalarSpectral>>> {
-    scene
-        .materials
+fn mirror_deltas(plan: &Plan) -> Vec<Option<Arc<dyn ScalarSpectral>>> {
+    plan.brdfs
         .iter()
         .zip(&plan.materials)
-        .map(|(m, mp)| mp.delta.as_ref().filter(|d| d.rendered).and(m.brdf.specular_delta()))
+        .map(|(b, mp)| mp.delta.as_ref().filter(|d| d.rendered).and(b.specular_delta()))
         .collect()
 }

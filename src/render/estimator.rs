@@ -37,6 +37,8 @@ use crate::spectrum::sampling::stratified_u;
 pub struct LightQuery<'a> {
     /// Index of the material at the shading point.
     pub material: usize,
+    /// Its BRDF (the plan's instance).
+    pub brdf: &'a dyn Brdf,
     /// The light, with ω_i in the shading frame.
     pub light: &'a LitLight,
     /// ω_o in the shading frame.
@@ -108,14 +110,17 @@ impl Estimator {
                     luts,
                 })
             }
-            mode => Estimator::PerWavelength(PerWavelength::new(scene, mode).map_err(|e| input(scene, e))?),
+            mode => {
+                Estimator::PerWavelength(PerWavelength::new(scene, plan, mode).map_err(|e| input(scene, e))?)
+            }
         })
     }
 
     /// The exact (`auto`) estimator of `scene`, with its own plan: what flat faces and Gouraud
     /// vertices use under a Monte Carlo mode (their cached values must not carry noise).
-    pub fn exact_for(scene: &Scene) -> Result<Estimator, Error> {
-        Estimator::new(scene, &Plan::build_for(scene, SpectralMode::Auto))
+    /// `plan` is the scene's own plan, whose BRDF instances it shares.
+    pub fn exact_for(scene: &Scene, plan: &Plan) -> Result<Estimator, Error> {
+        Estimator::new(scene, &Plan::with_brdfs(scene, SpectralMode::Auto, plan.brdfs.clone()))
     }
 
     /// Whether the estimator draws wavelengths per sample.
@@ -152,7 +157,7 @@ impl Estimator {
         let mat = &scene.materials[q.material];
         let brdf = match q.texture.and_then(|t| t.brdf.as_deref()) {
             Some(b) => b,
-            None => mat.brdf.as_ref(),
+            None => q.brdf,
         };
         let textures = mat.textures.as_deref();
         match self {
@@ -298,7 +303,7 @@ fn input(scene: &Scene, e: InputError) -> Error {
 }
 
 impl PerWavelength {
-    fn new(scene: &Scene, mode: SpectralMode) -> Result<PerWavelength, InputError> {
+    fn new(scene: &Scene, plan: &Plan, mode: SpectralMode) -> Result<PerWavelength, InputError> {
         let observer = scene.settings.observer;
         let rules = LambdaRules::new(mode, &scene.lights, observer)?;
         let amb_rule = match (&scene.ambient, mode) {
@@ -312,8 +317,8 @@ impl PerWavelength {
         };
         let mut ambient_xyz = Vec::new();
         let mut ambient_spectrum = Vec::new();
-        for m in &scene.materials {
-            let ka = scene.ambient.as_ref().and(m.ambient_coefficient());
+        for (m, brdf) in scene.materials.iter().zip(&plan.brdfs) {
+            let ka = scene.ambient.as_ref().and(m.ambient_coefficient(brdf.as_ref()));
             ambient_xyz.push(match (&amb_rule, &ka) {
                 (Some(r), Some(ka)) => Some(r.apply(|l| ka.eval(l))),
                 _ => None,
@@ -323,7 +328,7 @@ impl PerWavelength {
                 _ => None,
             });
         }
-        let deltas = scene.materials.iter().map(|m| m.brdf.specular_delta()).collect();
+        let deltas = plan.brdfs.iter().map(|b| b.specular_delta()).collect();
         Ok(PerWavelength { rules, ambient_xyz, ambient_spectrum, deltas })
     }
 }

@@ -91,8 +91,9 @@ impl<'a> Context<'a> {
         let surfaces = Surface::for_scene(scene, world);
         let needs_exact_vertices =
             estimator.is_monte_carlo() && surfaces.iter().any(|s| !matches!(s, Surface::Phong));
-        let vertex_estimator = if needs_exact_vertices { Some(Estimator::exact_for(scene)?) } else { None };
-        let direct = super::direct::Direct::new(scene).with_envmaps(scene, plan)?;
+        let vertex_estimator =
+            if needs_exact_vertices { Some(Estimator::exact_for(scene, plan)?) } else { None };
+        let direct = super::direct::Direct::new(scene, plan).with_envmaps(scene, plan)?;
         let rays = scene.camera.rays();
         let textures = super::texturing::SceneTextures::new(scene, plan)?;
         Ok(Context { scene, world, plan, estimator, vertex_estimator, surfaces, direct, rays, textures })
@@ -339,7 +340,9 @@ impl<'a> Context<'a> {
                 let wl = est.wavelengths(sc, key, s, self.spp());
                 let frame = hit.shading_frame();
                 let wo_l = frame.to_local(wo);
-                let pt = super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, wl: &wl };
+                let brdf = self.plan.brdfs[material].as_ref();
+                let pt =
+                    super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, brdf, wl: &wl };
                 if has_delta {
                     let mut lit = std::mem::take(&mut scratch.lit);
                     self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
@@ -354,13 +357,14 @@ impl<'a> Context<'a> {
         let wl = est.wavelengths(sc, key, s, self.spp());
         let frame = hit.shading_frame();
         let wo_l = frame.to_local(wo);
-        let pt = super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, wl: &wl };
+        let brdf = self.plan.brdfs[material].as_ref();
+        let pt = super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, brdf, wl: &wl };
         let mut lit = std::mem::take(&mut scratch.lit);
         self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
         let tex = self.textures.point(sc, self.world, &hit, film, counters);
         let mut xyz = DVec3::ZERO;
         for l in &lit {
-            let q = LightQuery { material, light: l, wo: wo_l, texture: tex.as_ref() };
+            let q = LightQuery { material, brdf, light: l, wo: wo_l, texture: tex.as_ref() };
             xyz += l.g * est.light_xyz(sc, q, &wl, scratch, counters);
         }
         if has_delta {
@@ -393,9 +397,10 @@ impl<'a> Context<'a> {
         let mut lit = Vec::new();
         self.gather_lights(&hit, &frame, wo_l, true, &mut lit, &mut counters);
         let mut f = vec![0.0f32; lambda.len()];
-        let delta = sc.materials[material].brdf.specular_delta();
+        let brdf = self.plan.brdfs[material].as_ref();
+        let delta = brdf.specular_delta();
         for l in &lit {
-            sc.materials[material].brdf.eval_lanes(l.wi_l, wo_l, lambda, &mut f);
+            brdf.eval_lanes(l.wi_l, wo_l, lambda, &mut f);
             let light = &sc.lights[l.light];
             for (k, o) in out.iter_mut().enumerate() {
                 *o += l.g * f[k] as f64 * light.shape.spectrum.eval(lambda[k] as f64);
@@ -410,7 +415,7 @@ impl<'a> Context<'a> {
                 }
             }
         }
-        if let (Some(a), Some(ka)) = (&sc.ambient, sc.materials[material].ambient_coefficient()) {
+        if let (Some(a), Some(ka)) = (&sc.ambient, sc.materials[material].ambient_coefficient(brdf)) {
             for (k, o) in out.iter_mut().enumerate() {
                 *o += ka.eval(lambda[k] as f64) * a.radiance.eval(lambda[k] as f64);
             }

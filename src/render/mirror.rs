@@ -32,7 +32,7 @@ impl Direct {
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> DVec3 {
-        let ShadingPoint { hit, frame, wo_l, material, wl } = *pt;
+        let ShadingPoint { hit, frame, wo_l, material, wl, .. } = *pt;
         if !self.active() || wo_l.z <= 0.0 {
             return DVec3::ZERO;
         }

@@ -62,6 +62,8 @@ pub struct RenderOutput {
     pub stats: Stats,
     /// The spectral bins, when asked for ([`render_with_bins`]).
     pub spectral: Option<spectral_film::SpectralFilm>,
+    /// What the plan shows that the image may not ([`warnings::plan_notes`]).
+    pub notes: Vec<String>,
 }
 
 /// Bytes per pixel a render holds at its peak: the larger of
@@ -165,18 +167,22 @@ pub fn render_with_bins(
     stats.bad_normal_primitives_skipped = world.stats().bad_normal_primitives_skipped as u64;
     let t_world = t.elapsed().as_secs_f64();
 
-    let t = Instant::now();
-    let plan = crate::plan::Plan::build(scene);
-    stats.seconds.plan = t.elapsed().as_secs_f64();
-    stats.plan_hash = plan.hash.clone();
-    stats.sphere_tessellation_segments = plan.sphere_segments.unwrap_or(0);
-    world.set_hit_needs(plan.hit_needs);
-
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.unwrap_or(0))
         .build()
         .map_err(|e| Error::Internal(format!("thread pool: {e}")))?;
     stats.threads = pool.current_num_threads();
+
+    // planned inside the pool: creating a BRDF may share integrals out over its threads
+    let t = Instant::now();
+    let plan = pool
+        .install(|| crate::plan::Plan::build(scene))
+        .map_err(|e| Error::Input(e.in_file(scene.source.clone())))?;
+    stats.seconds.plan = t.elapsed().as_secs_f64();
+    stats.plan_hash = plan.hash.clone();
+    stats.sphere_tessellation_segments = plan.sphere_segments.unwrap_or(0);
+    world.set_hit_needs(plan.hit_needs);
+    let notes = warnings::plan_notes(scene, &plan);
 
     // built inside the pool: the precompute's tables share their nodes out over its threads
     let t = Instant::now();
@@ -190,7 +196,7 @@ pub fn render_with_bins(
     add_counters(&mut stats, &counters);
     check_range(&film, scene)?;
     let spectral = bins.map(|g| spectral_film::render(&ctx, g, &pool, &mut stats)).transpose()?;
-    Ok(RenderOutput { film, stats, spectral })
+    Ok(RenderOutput { film, stats, spectral, notes })
 }
 
 /// Refuses an image whose film would not fit in the memory available (bad input, exit 2).

@@ -4,8 +4,8 @@
 //! 0.4–5 ΔE00, references §8). prism's answer is the spectral one.
 //!
 //! Every spectral input is reduced once, before the first pixel, to linear sRGB; a BRDF is then
-//! rebuilt from its model and parameters (`scene::Material::{model, params}`) with each spectrum
-//! replaced by a piecewise-linear spectrum through (450 nm, B), (550 nm, G), (650 nm, R): the
+//! created from its recipe (`scene::Material::recipe`, by `Recipe::map_spectra`) with each
+//! spectrum replaced by a piecewise-linear spectrum through (450 nm, B), (550 nm, G), (650 nm, R): the
 //! three lanes λ = (650, 550, 450) nm. A model whose lobe depends on λ (λ-inside terms) sees
 //! those three wavelengths.
 //!
@@ -133,11 +133,11 @@ pub struct RgbData {
 }
 
 impl RgbData {
-    /// Rebuild every material of `scene` from the plan's reduced parameters.
+    /// Create every material of `scene` from the plan's reduced recipes.
     pub fn new(scene: &Scene, plan: &RgbPlan) -> Result<RgbData, InputError> {
         let mut materials = Vec::new();
-        for (m, params) in scene.materials.iter().zip(&plan.materials) {
-            let brdf: Arc<dyn Brdf> = m.model.instantiate(params.clone()).map_err(|e| InputError {
+        for (m, recipe) in scene.materials.iter().zip(&plan.materials) {
+            let brdf: Arc<dyn Brdf> = recipe.create().map_err(|e| InputError {
                 message: format!("rgb mode: rebuilding material `{}`: {}", m.name, e.message),
                 ..e
             })?;

@@ -136,7 +136,13 @@ fn evaluate_point(
         out[l.light] = l.g
             * est.light_xyz(
                 ctx.scene,
-                LightQuery { material, light: l, wo: wo_l, texture: None },
+                LightQuery {
+                    material,
+                    brdf: ctx.plan.brdfs[material].as_ref(),
+                    light: l,
+                    wo: wo_l,
+                    texture: None,
+                },
                 &Wavelengths::Fixed,
                 scratch,
                 counters,

@@ -207,8 +207,7 @@ fn exact_bins(
     f: &mut Vec<f32>,
     out: &mut [f64],
 ) {
-    let sc = ctx.scene;
-    let brdf = sc.materials[material].brdf.as_ref();
+    let brdf = ctx.plan.brdfs[material].as_ref();
     let terms = &pre.terms[material];
     let (lanes, lane_bin) = &pre.lanes;
     for l in lit {
@@ -252,7 +251,7 @@ fn spike(
     if !d.lights.contains(&l.light) || !mirror_meets_sphere(wo, l.wi_l, l.distance, r) {
         return;
     }
-    let Some(rho) = ctx.scene.materials[material].brdf.specular_delta() else { return };
+    let Some(rho) = ctx.plan.brdfs[material].specular_delta() else { return };
     let k = 1.0 / (std::f64::consts::PI * r * r);
     for (i, b, w) in grid.nodes() {
         let lambda = LAMBDA_MIN + i as f64;
@@ -272,15 +271,16 @@ fn mc_bins(
 ) {
     let sc = ctx.scene;
     let m = &sc.materials[material];
-    let delta = ctx.plan.materials[material].delta.as_ref().and(m.brdf.specular_delta());
-    let ambient = match (&sc.ambient, m.ambient_coefficient()) {
+    let brdf = ctx.plan.brdfs[material].as_ref();
+    let delta = ctx.plan.materials[material].delta.as_ref().and(brdf.specular_delta());
+    let ambient = match (&sc.ambient, m.ambient_coefficient(brdf)) {
         (Some(a), Some(ka)) if ctx.plan.materials[material].ambient => Some((a, ka)),
         _ => None,
     };
     let mut radiance = vec![0.0f64; lambda.len()];
     f.resize(lambda.len(), 0.0);
     for l in lit {
-        m.brdf.eval_lanes(l.wi_l, wo, lambda, f);
+        brdf.eval_lanes(l.wi_l, wo, lambda, f);
         let light = &sc.lights[l.light];
         for (j, r) in radiance.iter_mut().enumerate() {
             *r += l.g * f[j] as f64 * light.shape.spectrum.eval(lambda[j] as f64);

@@ -44,6 +44,8 @@ pub struct SceneTextures {
     objects: Vec<(UvTransform, [bool; 2])>,
     /// Build the per-hit [`TexturedBrdf`] (the per-wavelength modes).
     always_instance: bool,
+    /// The plan's BRDF of each material (an untextured part of a per-hit instance).
+    brdfs: Vec<Arc<dyn Brdf>>,
 }
 
 impl SceneTextures {
@@ -87,7 +89,12 @@ impl SceneTextures {
                 (o.uv_transform, wraps)
             })
             .collect();
-        Ok(SceneTextures { materials, objects, always_instance: plan.mode != SpectralMode::Auto })
+        Ok(SceneTextures {
+            materials,
+            objects,
+            always_instance: plan.mode != SpectralMode::Auto,
+            brdfs: plan.brdfs.clone(),
+        })
     }
 
     /// The texture point of `hit` (seen through film position `film`), `None` for an untextured
@@ -101,9 +108,8 @@ impl SceneTextures {
         counters: &mut Counters,
     ) -> Option<TexturePoint> {
         let object = hit.object as usize;
-        let material = &scene.materials[scene.objects[object].material];
         let mt = self.materials.get(scene.objects[object].material)?.as_ref()?;
-        let recipe = &material.brdf;
+        let untextured = &self.brdfs[scene.objects[object].material];
         let (map, wraps) = self.objects[object];
         let uv = map.apply(hit.uv.as_dvec2());
         let duv = [
@@ -116,7 +122,7 @@ impl SceneTextures {
         let parts = mt.parts(&taps);
         let brdf = self.always_instance.then(|| {
             counters.texture_instances += 1;
-            let parts = if parts.is_empty() { vec![(1.0, recipe.clone())] } else { parts.clone() };
+            let parts = if parts.is_empty() { vec![(1.0, untextured.clone())] } else { parts.clone() };
             Arc::new(TexturedBrdf { parts, spectra: mt.term_spectra(&taps) }) as Arc<dyn Brdf>
         });
         Some(TexturePoint { taps, parts, brdf })

@@ -1,8 +1,10 @@
 //! Warnings that explain a black or surprising image (`docs/limits.md`): one line each, for
-//! the CLI to print on stderr. [`before`] needs only the scene; [`after`] reads the render's
-//! counters (which surfaces the camera saw, which triangles the loader dropped).
+//! the CLI to print on stderr. [`before`] needs only the scene; [`plan_notes`] reads the plan;
+//! [`after`] reads the render's counters (which surfaces the camera saw, which triangles the
+//! loader dropped).
 
 use super::Stats;
+use crate::plan::Plan;
 use crate::scene::Scene;
 
 /// What can be said before rendering: the reader's warnings, no lights, no objects.
@@ -15,6 +17,21 @@ pub fn before(sc: &Scene) -> Vec<String> {
         w.push(format!("{}: the scene has no objects: the image is the black background", sc.source));
     }
     w
+}
+
+/// What the plan shows: a note per material whose specular delta lobe some light cannot show.
+pub fn plan_notes(sc: &Scene, plan: &Plan) -> Vec<String> {
+    let mut n = Vec::new();
+    for (m, mp) in sc.materials.iter().zip(&plan.materials) {
+        let Some(d) = &mp.delta else { continue };
+        if d.some_not_rendered(sc.lights.len()) {
+            n.push(format!(
+                "material `{}` ({}): its specular delta lobe is not rendered for lights without a radius (delta × delta; give a point light `radius_m` to see the spike)",
+                m.name, mp.model
+            ));
+        }
+    }
+    n
 }
 
 /// What the render's counters show: every surface sample back-facing, dropped triangles.

@@ -27,7 +27,6 @@ pub use camera::{Camera, Projection};
 pub use emitter::EmitterShape;
 pub use light::{Attenuation, Light, LightKind, LightSample, LightShape, LightUnit};
 
-use crate::brdf::Brdf;
 use crate::colour::Observer;
 use crate::error::InputError;
 use crate::spectrum::Spectrum;
@@ -234,19 +233,15 @@ pub struct Ambient {
 pub struct Material {
     /// The material's name in the scene.
     pub name: String,
-    /// The BRDF instance.
-    pub brdf: Arc<dyn Brdf>,
-    /// The registry row the BRDF was built from.
-    pub model: &'static crate::brdf::ModelInfo,
-    /// The parameters as given (metals resolved), so the model can be rebuilt (e.g. with
-    /// RGB-reduced spectra for the `rgb` comparison mode).
-    pub params: Vec<(String, crate::brdf::ParamValue)>,
+    /// The BRDF's recipe: its model and parameters as given (metals resolved). Instances are
+    /// created from it by the plan (`Plan::brdfs`).
+    pub recipe: crate::brdf::Recipe,
     /// k_a(λ); `None` means the BRDF's diffuse albedo (0 for bare metals).
     pub ka: Option<Spectrum>,
     /// Evaluate on both sides (Mitsuba's `twosided`): the frame flips to the viewer's side.
     pub twosided: bool,
     /// Textured parameters (`None`: none, and the renderer does no texture work for it); the
-    /// textured values in `params` and `brdf` are the textures' means.
+    /// textured values in the recipe's parameters are the textures' means.
     pub textures: Option<Arc<crate::texture::MaterialTextures>>,
 }
 
@@ -256,9 +251,10 @@ impl Material {
         self.textures.is_some()
     }
 
-    /// The ambient coefficient k_a(λ) (conventions §2), if any.
-    pub fn ambient_coefficient(&self) -> Option<Spectrum> {
-        self.ka.clone().or_else(|| self.brdf.diffuse_albedo())
+    /// The ambient coefficient k_a(λ) (conventions §2), if any, with `brdf` this material's
+    /// instance.
+    pub fn ambient_coefficient(&self, brdf: &dyn crate::brdf::Brdf) -> Option<Spectrum> {
+        self.ka.clone().or_else(|| brdf.diffuse_albedo())
     }
 }
 

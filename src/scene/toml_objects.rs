@@ -83,16 +83,17 @@ pub(super) fn material(
     };
     let params =
         brdf::metal_params::resolve_params(info, given, &ctx.metals, Some(&ctx.base_dir)).map_err(locate)?;
-    let brdf = info.instantiate(params.clone()).map_err(at.locate(m.span()))?;
+    let origin = loc(at.file, at.text, m.span());
+    let recipe = brdf::Recipe::new(info, params, origin).map_err(at.locate(m.span()))?;
     let textures = if textured.is_empty() {
         None
     } else {
-        let resolved = Params::resolve(info, params.clone()).map_err(at.locate(m.span()))?;
+        let resolved = Params::resolve(info, recipe.params.clone()).map_err(at.locate(m.span()))?;
         let mt =
             crate::texture::MaterialTextures::new(info, resolved, textured).map_err(at.locate(m.span()))?;
         Some(std::sync::Arc::new(mt))
     };
-    Ok(Material { name: name.to_string(), brdf, model: info, params, ka, twosided, textures })
+    Ok(Material { name: name.to_string(), recipe, ka, twosided, textures })
 }
 
 fn param_value(

@@ -32,8 +32,9 @@ fn mirror(theta_deg: f64) -> (Vec3, Vec3) {
 /// XYZ of the patch at each of [`angles`] for the single material of a cell scene.
 pub fn track(scene: &Scene, col: Column) -> Result<Vec<DVec3>, Error> {
     let light = &scene.lights[0];
+    let brdf = scene.materials[0].recipe.create()?;
     if col.is_rgb() {
-        let plan = RgbPlan::new(scene, false);
+        let plan = RgbPlan::new(scene, std::slice::from_ref(&brdf), false);
         let data = RgbData::new(scene, &plan)?;
         let (_, f) = data.material_brdf(0);
         let c = plan.lights[0];
@@ -47,7 +48,6 @@ pub fn track(scene: &Scene, col: Column) -> Result<Vec<DVec3>, Error> {
             })
             .collect());
     }
-    let brdf = &scene.materials[0].brdf;
     let cmf = Observer::Cie1931_2.cmf();
     let lambda: Vec<f32> = (0..N_1NM).map(|i| (LAMBDA_MIN + i as f64) as f32).collect();
     let mut out = vec![0.0f32; N_1NM];

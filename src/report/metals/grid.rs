@@ -248,12 +248,9 @@ pub fn cell_params(row: &Row, col: Column, s: &Setup) -> Result<(&'static str, P
 pub fn material(row: &Row, col: Column, s: &Setup) -> Result<Material, InputError> {
     let (id, params) = cell_params(row, col, s)?;
     let info = registry::lookup(id)?;
-    let brdf = info.instantiate(params.clone())?;
     Ok(Material {
         name: format!("{}-{}", row.id, col.id()),
-        brdf,
-        model: info,
-        params,
+        recipe: brdf::Recipe::new(info, params, crate::error::Location::default())?,
         ka: None,
         twosided: false,
         textures: None,

@@ -23,7 +23,7 @@ use super::spectra::{self, Role};
 use super::textures::{self, Kind};
 use super::xml::{Doc, Value};
 use crate::brdf::{self, ParamValue};
-use crate::error::InputError;
+use crate::error::{InputError, Location};
 use crate::scene::Material;
 use crate::spectrum::{ComplexIor, OutOfRange, Spectrum, Tabulated, metals};
 use crate::texture::{MaterialTextures, TexturedParam};
@@ -68,8 +68,8 @@ fn lambert(name: String, albedo: f64) -> Result<Material, InputError> {
 /// A material from a registry row and its parameters.
 fn build(name: String, model: &str, params: Vec<(String, ParamValue)>) -> Result<Material, InputError> {
     let info = brdf::lookup(model)?;
-    let brdf = info.instantiate(params.clone())?;
-    Ok(Material { name, brdf, model: info, params, ka: None, twosided: false, textures: None })
+    let recipe = brdf::Recipe::new(info, params, Location::default())?;
+    Ok(Material { name, recipe, ka: None, twosided: false, textures: None })
 }
 
 /// [`build`] with textured parameters (their entries in `params` hold the textures' means).
@@ -81,8 +81,8 @@ fn build_textured(
 ) -> Result<Material, InputError> {
     let mut m = build(name, model, params.clone())?;
     if !textured.is_empty() {
-        let resolved = brdf::Params::resolve(m.model, params)?;
-        m.textures = Some(Arc::new(MaterialTextures::new(m.model, resolved, textured)?));
+        let resolved = brdf::Params::resolve(m.recipe.model, params)?;
+        m.textures = Some(Arc::new(MaterialTextures::new(m.recipe.model, resolved, textured)?));
     }
     Ok(m)
 }
@@ -143,11 +143,13 @@ pub fn material(
     };
     o.finish()?;
     let what = Obj::new(doc, idx).what();
-    build_textured(name, model, given, tex).map_err(|e| {
+    let mut m = build_textured(name, model, given, tex).map_err(|e| {
         let mut err = doc.nodes[idx].loc.err(format!("{what}: {}", e.message));
         err.hint = e.hint;
         err
-    })
+    })?;
+    m.recipe.origin = doc.nodes[idx].loc.location();
+    Ok(m)
 }
 
 /// `twosided` (object `o`, named `name`): its one nested BSDF, reflecting on both sides.
