@@ -358,10 +358,7 @@ pub fn describe(plan: &Plan, scene: &Scene, grid: &BinGrid) -> String {
         grid.lo,
         grid.hi
     );
-    let deterministic = !matches!(
-        plan.mode,
-        crate::scene::SpectralMode::Hero { .. } | crate::scene::SpectralMode::Visible { .. }
-    );
+    let deterministic = !plan.mode.is_monte_carlo();
     if deterministic {
         let pre = BinPrecomputed::new(plan, scene, grid);
         for (mi, mp) in plan.materials.iter().enumerate() {

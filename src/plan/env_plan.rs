@@ -6,7 +6,7 @@
 use super::env_basis::{BasisTables, SpectralBasis};
 use super::{Plan, TermHow};
 use crate::brdf::SpectralFactor;
-use crate::scene::{Light, LightKind, Scene, SpectralMode};
+use crate::scene::{Integration, Light, LightKind, Scene};
 
 /// The plan's `kind` and `strategy` of an environment map light.
 pub fn kind_and_strategy(l: &Light) -> (String, String) {
@@ -38,15 +38,17 @@ pub fn describe(scene: &Scene, plan: &mut Plan) {
             kib(24 * n),
             kib(cdf)
         );
-        match plan.mode {
-            _ if plan.rgb.is_some() => {
+        match plan.mode.integration() {
+            Integration::Rgb => {
                 s += "; samples use the bilinear texel RGB × scale (Mitsuba's RGB variants)";
             }
-            SpectralMode::Auto => s += &auto_text(scene, plan, light, map),
-            SpectralMode::Grid { .. } | SpectralMode::Quadrature { .. } => {
+            Integration::Planned => s += &auto_text(scene, plan, light, map),
+            Integration::Nodes => {
                 s += "; samples evaluate the BRDF at the mode's nodes × S̄(λ)·f̄ there";
             }
-            _ => s += "; samples evaluate the BRDF at their Monte Carlo wavelengths × S̄(λ)·f̄ there",
+            Integration::MonteCarlo => {
+                s += "; samples evaluate the BRDF at their Monte Carlo wavelengths × S̄(λ)·f̄ there"
+            }
         }
         out.push((i, s));
     }

@@ -5,7 +5,7 @@ use std::fmt::Write;
 use serde_json::{Value, json};
 
 use super::{Plan, TermHow};
-use crate::scene::SpectralMode;
+use crate::scene::Integration;
 
 fn how_json(h: &TermHow) -> Value {
     match h {
@@ -64,7 +64,7 @@ pub fn to_json(p: &Plan, with_hash: bool) -> Value {
         v["brdf_sampling"] = json!(p.brdf_sampling);
     }
     if let Some(r) = &p.rgb {
-        v["rgb"] = json!({"mode": super::rgb::RgbPlan::describe_mode(r.point), "reductions": r.notes});
+        v["rgb"] = json!({"mode": p.mode.describe(), "reductions": r.notes});
     }
     if !p.textures.is_empty() {
         v["textures"] = json!(p.textures.iter().map(|t| json!({
@@ -161,14 +161,14 @@ pub fn to_text(p: &Plan) -> String {
     let _ = writeln!(
         s,
         "per-λ lanes per shading point and light: {}",
-        match p.mode {
-            SpectralMode::Auto => per_lambda.to_string(),
-            SpectralMode::Rgb { .. } => "3 (R, G, B)".to_string(),
-            mode => format!("all ({mode})"),
+        match p.mode.integration() {
+            Integration::Planned => per_lambda.to_string(),
+            Integration::Rgb => "3 (R, G, B)".to_string(),
+            Integration::Nodes | Integration::MonteCarlo => format!("all ({})", p.mode),
         }
     );
     if let Some(r) = &p.rgb {
-        let _ = writeln!(s, "rgb: {}", super::rgb::RgbPlan::describe_mode(r.point));
+        let _ = writeln!(s, "rgb: {}", p.mode.describe());
         for n in &r.notes {
             let _ = writeln!(s, "  {n}");
         }
@@ -187,10 +187,12 @@ fn materials_text(p: &Plan, s: &mut String) {
         }
         if let Some(d) = &m.delta {
             let how = if d.rendered {
-                let eval = match p.mode {
-                    SpectralMode::Auto => auto_delta_text(d),
-                    SpectralMode::Rgb { .. } => "ρ_s at the three lanes".to_string(),
-                    mode => format!("ρ_s per wavelength ({mode})"),
+                let eval = match p.mode.integration() {
+                    Integration::Planned => auto_delta_text(d),
+                    Integration::Rgb => "ρ_s at the three lanes".to_string(),
+                    Integration::Nodes | Integration::MonteCarlo => {
+                        format!("ρ_s per wavelength ({})", p.mode)
+                    }
                 };
                 format!("{}; per pixel and light: a mirror-ray test, then {eval}", d.reason)
             } else {
@@ -199,7 +201,7 @@ fn materials_text(p: &Plan, s: &mut String) {
             let _ = writeln!(*s, "    {:<12} [{}] delta lobe: {how}", "specular", d.factor);
         }
         if m.ambient {
-            let what = if matches!(p.mode, SpectralMode::Rgb { .. }) { "linear sRGB" } else { "XYZ" };
+            let what = if p.mode.is_rgb() { "linear sRGB" } else { "XYZ" };
             let _ = writeln!(*s, "    {:<12} {what} of k_a·L_a precomputed", "ambient");
         }
     }
@@ -232,13 +234,11 @@ fn term_text(p: &Plan, how: &TermHow) -> String {
             "quadrature: {k} nodes per light shape (sweep ΔE00 ≤ {sweep_de:.4}, target {}); per pixel: {k} evaluations",
             p.quadrature_target_de
         ),
-        TermHow::PerWavelength => match p.mode {
-            SpectralMode::Rgb { .. } => {
-                "three lanes R, G, B at 650/550/450 nm, spectra reduced to linear sRGB (see rgb below)"
-                    .to_string()
-            }
-            mode => format!("per wavelength ({mode})"),
-        },
+        TermHow::PerWavelength if p.mode.is_rgb() => {
+            "three lanes R, G, B at 650/550/450 nm, spectra reduced to linear sRGB (see rgb below)"
+                .to_string()
+        }
+        TermHow::PerWavelength => format!("per wavelength ({})", p.mode),
     }
 }
 
@@ -263,10 +263,12 @@ fn sampled_text(p: &Plan, s: &mut String) {
     if p.sampled_lights.is_empty() {
         return;
     }
-    let spectral = match p.mode {
-        SpectralMode::Auto => "the light's spectrum factors out of the spatial integral: each sample reuses the per-term XYZ constants and tables of its light shape above (noise-free in λ; only directions are Monte Carlo)".to_string(),
-        SpectralMode::Rgb { .. } => "each sample is shaded at the three lanes".to_string(),
-        mode => format!("each sample is shaded per wavelength ({mode})"),
+    let spectral = match p.mode.integration() {
+        Integration::Planned => "the light's spectrum factors out of the spatial integral: each sample reuses the per-term XYZ constants and tables of its light shape above (noise-free in λ; only directions are Monte Carlo)".to_string(),
+        Integration::Rgb => "each sample is shaded at the three lanes".to_string(),
+        Integration::Nodes | Integration::MonteCarlo => {
+            format!("each sample is shaded per wavelength ({})", p.mode)
+        }
     };
     let _ = writeln!(
         s,

@@ -262,13 +262,10 @@ impl RgbPlan {
         plan
     }
 
-    /// What the mode is, in one line (stats `spectral_mode`, `prism plan`).
-    pub fn describe_mode(point: bool) -> &'static str {
-        if point {
-            "rgb:point — three lanes, every spectrum sampled at 650/550/450 nm (comparison only)"
-        } else {
-            "rgb — three lanes in Mitsuba 3 scalar_rgb conventions (comparison only)"
-        }
+    /// What the mode is, in one line (stats `spectral_mode`): [`crate::scene::SpectralMode::describe`] of
+    /// `rgb` or `rgb:point`.
+    pub fn describe_mode(point: bool) -> String {
+        crate::scene::SpectralMode::Rgb { point_samples: point }.describe()
     }
 
     fn note(&mut self, what: String, r: &Reduced) {

@@ -11,6 +11,7 @@ pub mod envmap;
 pub mod light;
 pub mod mesh_emitter;
 pub mod mitsuba;
+pub mod spectral_mode;
 pub mod spectrum_spec;
 pub mod spherical_rect;
 mod toml_emitters;
@@ -26,6 +27,7 @@ use glam::DVec3;
 pub use camera::{Camera, Projection};
 pub use emitter::EmitterShape;
 pub use light::{Attenuation, Light, LightKind, LightSample, LightShape, LightUnit};
+pub use spectral_mode::{Integration, SpectralMode};
 
 use crate::brdf::Brdf;
 use crate::colour::Observer;
@@ -39,101 +41,6 @@ pub enum Filter {
     Box,
     /// Mitsuba 3's `gaussian`: σ = 0.5 px, radius 2 px (4σ), weights shifted to 0 at the radius.
     Gaussian,
-}
-
-/// How wavelength is integrated for each pixel sample.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum SpectralMode {
-    /// The render plan decides per term (docs/architecture.md, "The plan"); the default.
-    Auto,
-    /// Deterministic grid every `step` nm (1, 2, 5, 10, 20); `grid:1` is the exact target.
-    Grid {
-        /// Grid spacing in nm.
-        step: u32,
-    },
-    /// Monte Carlo: a uniform hero wavelength and N−1 equally spaced rotations, the hero
-    /// stratified across the pixel's samples (Wilkie et al. 2014).
-    Hero {
-        /// Wavelengths per sample.
-        n: u32,
-    },
-    /// Monte Carlo with pbrt-v4 / Mitsuba 3's visible-wavelength pdf (Radziszewski et al. 2009).
-    Visible {
-        /// Wavelengths per sample.
-        n: u32,
-    },
-    /// K-node quadrature against CMF × light SPD for every term.
-    Quadrature {
-        /// Nodes per light shape.
-        k: u32,
-    },
-    /// Three-lane RGB rendering in Mitsuba 3 `scalar_rgb` conventions (for comparison only).
-    Rgb {
-        /// `rgb:point`: every spectrum sampled at 650/550/450 nm instead of reduced.
-        point_samples: bool,
-    },
-}
-
-impl SpectralMode {
-    /// Parse `auto`, `grid:Δ`, `hero:N`, `visible:N`, `quadrature:K`, `rgb`, `rgb:point`.
-    pub fn parse(s: &str) -> Result<Self, InputError> {
-        let (name, arg) = match s.split_once(':') {
-            Some((n, a)) => (n, Some(a)),
-            None => (s, None),
-        };
-        let num = |what: &str, lo: u32, hi: u32| -> Result<u32, InputError> {
-            let a = arg.ok_or_else(|| {
-                InputError::msg(format!("spectral mode `{name}` needs {what}"))
-                    .with_hint(format!("e.g. `{name}:{lo}`"))
-            })?;
-            match a.parse::<u32>() {
-                Ok(v) if (lo..=hi).contains(&v) => Ok(v),
-                _ => Err(InputError::msg(format!("`{a}` is not a valid {what} for `{name}`"))
-                    .with_hint(format!("use a whole number in {lo}..={hi}"))),
-            }
-        };
-        match name {
-            "auto" if arg.is_none() => Ok(SpectralMode::Auto),
-            "grid" => {
-                let step = num("step in nm", 1, 20)?;
-                if ![1, 2, 5, 10, 20].contains(&step) {
-                    return Err(InputError::msg(format!("grid step {step} nm is not supported"))
-                        .with_hint("use grid:1, grid:2, grid:5, grid:10 or grid:20"));
-                }
-                Ok(SpectralMode::Grid { step })
-            }
-            "hero" => Ok(SpectralMode::Hero { n: num("wavelength count", 1, 64)? }),
-            "visible" => Ok(SpectralMode::Visible { n: num("wavelength count", 1, 64)? }),
-            "quadrature" => Ok(SpectralMode::Quadrature { k: num("node count", 1, 64)? }),
-            "rgb" => match arg {
-                None => Ok(SpectralMode::Rgb { point_samples: false }),
-                Some("point") => Ok(SpectralMode::Rgb { point_samples: true }),
-                Some(a) => Err(InputError::msg(format!("unknown rgb variant `{a}`"))
-                    .with_hint("use `rgb` or `rgb:point`")),
-            },
-            _ => Err(InputError::msg(format!("unknown spectral mode `{s}`"))
-                .with_hint("use auto, grid:Δλ, hero:N, visible:N, quadrature:K, rgb or rgb:point")),
-        }
-    }
-
-    /// Do the wavelengths vary per sample (hero, visible)?
-    pub fn is_monte_carlo(&self) -> bool {
-        matches!(self, SpectralMode::Hero { .. } | SpectralMode::Visible { .. })
-    }
-}
-
-impl std::fmt::Display for SpectralMode {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SpectralMode::Auto => write!(f, "auto"),
-            SpectralMode::Grid { step } => write!(f, "grid:{step}"),
-            SpectralMode::Hero { n } => write!(f, "hero:{n}"),
-            SpectralMode::Visible { n } => write!(f, "visible:{n}"),
-            SpectralMode::Quadrature { k } => write!(f, "quadrature:{k}"),
-            SpectralMode::Rgb { point_samples: false } => write!(f, "rgb"),
-            SpectralMode::Rgb { point_samples: true } => write!(f, "rgb:point"),
-        }
-    }
 }
 
 /// The lecture's shading modes (per scene, overridable per object).
