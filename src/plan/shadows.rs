@@ -15,11 +15,15 @@
 //!    side of A's plane from the light.
 //!
 //! Every test errs toward tracing: a pair is skipped only when the geometry proves no hit.
+//!
+//! What the rule needs of a light, the end of its shadow rays (a point, a direction, or always
+//! traced), is the light's [`crate::scene::Light::shadow_source`]; nothing here depends on the
+//! kind of light.
 
 use glam::{DMat4, DVec3};
 
 use crate::geometry::canonical::{CUBE_CORNERS, RECTANGLE_CORNERS, disk_polygon};
-use crate::scene::{LightKind, Scene, ShapeDesc};
+use crate::scene::{Scene, ShadowSource, ShapeDesc};
 
 /// World-space extent of an object.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,12 +83,12 @@ pub fn object_bounds(scene: &Scene, i: usize) -> (Bounds, bool) {
 
 /// A sphere holding the surface of an area or mesh light (`None` for other lights).
 pub fn emitter_bounds(l: &crate::scene::Light) -> Option<Bounds> {
-    let (c, r) = match l.kind {
-        LightKind::Area { shape, .. } => shape.bounds(),
-        LightKind::Mesh { .. } => l.mesh.as_ref()?.bounds(),
-        _ => return None,
-    };
-    Some(Bounds::Sphere { c, r: r * (1.0 + 1e-9) + 1e-9 })
+    match l.shadow_source() {
+        ShadowSource::Extent { center: c, radius: r } => {
+            Some(Bounds::Sphere { c, r: r * (1.0 + 1e-9) + 1e-9 })
+        }
+        _ => None,
+    }
 }
 
 /// Distance from `q` to the segment [a, b] (b = None: the ray a + t·dir, t ≥ 0).
@@ -102,14 +106,13 @@ fn dist_to_segment(q: DVec3, a: DVec3, b: Option<DVec3>, dir: DVec3) -> f64 {
     (q - (a + d * t)).length()
 }
 
-/// Whether object `b` may block shadow rays from object `a` toward the light.
-fn may_block(b: Bounds, a: Bounds, light: &LightKind) -> bool {
-    let (target, dir) = match *light {
-        LightKind::Point { position } => (Some(position), DVec3::ZERO),
-        LightKind::Directional { direction } => (None, -direction),
-        LightKind::Area { .. } | LightKind::Environment | LightKind::Mesh { .. } | LightKind::EnvMap => {
-            return true;
-        }
+/// Whether object `b` may block shadow rays from object `a` toward a light whose shadow rays
+/// end at `light`.
+fn may_block(b: Bounds, a: Bounds, light: ShadowSource) -> bool {
+    let (target, dir) = match light {
+        ShadowSource::Point(position) => (Some(position), DVec3::ZERO),
+        ShadowSource::Direction(wi) => (None, wi),
+        ShadowSource::Extent { .. } | ShadowSource::Everywhere => return true,
     };
     match (b, a) {
         (Bounds::Unbounded, _) | (_, Bounds::Unbounded) => true,
@@ -148,17 +151,19 @@ pub fn shadow_rays_needed(scene: &Scene) -> Vec<Vec<bool>> {
     let bounds: Vec<(Bounds, bool)> = (0..scene.objects.len()).map(|i| object_bounds(scene, i)).collect();
     // the surfaces of area lights block shadow rays too (`render::emitter_hits`)
     let emitters: Vec<Bounds> = scene.lights.iter().filter_map(emitter_bounds).collect();
+    let sources: Vec<ShadowSource> = scene.lights.iter().map(|l| l.shadow_source()).collect();
     (0..scene.objects.len())
         .map(|a| {
             scene
                 .lights
                 .iter()
-                .map(|l| {
+                .zip(&sources)
+                .map(|(l, &source)| {
                     // lights with extent: shadow rays are always traced
                     l.kind.is_sampled()
                         || bounds[a].1
-                        || (0..bounds.len()).any(|b| b != a && may_block(bounds[b].0, bounds[a].0, &l.kind))
-                        || emitters.iter().any(|&e| may_block(e, bounds[a].0, &l.kind))
+                        || (0..bounds.len()).any(|b| b != a && may_block(bounds[b].0, bounds[a].0, source))
+                        || emitters.iter().any(|&e| may_block(e, bounds[a].0, source))
                 })
                 .collect()
         })
@@ -172,24 +177,25 @@ mod tests {
     #[test]
     fn capsule_rule() {
         let a = Bounds::Sphere { c: DVec3::ZERO, r: 1.0 };
-        let light = LightKind::Point { position: DVec3::new(0.0, 10.0, 0.0) };
+        let light = ShadowSource::Point(DVec3::new(0.0, 10.0, 0.0));
         // a sphere on the way to the light blocks, one beside it does not
-        assert!(may_block(Bounds::Sphere { c: DVec3::new(0.0, 5.0, 0.0), r: 0.5 }, a, &light));
-        assert!(!may_block(Bounds::Sphere { c: DVec3::new(4.0, 5.0, 0.0), r: 0.5 }, a, &light));
+        assert!(may_block(Bounds::Sphere { c: DVec3::new(0.0, 5.0, 0.0), r: 0.5 }, a, light));
+        assert!(!may_block(Bounds::Sphere { c: DVec3::new(4.0, 5.0, 0.0), r: 0.5 }, a, light));
         // a sphere beyond the light cannot block
-        assert!(!may_block(Bounds::Sphere { c: DVec3::new(0.0, 13.0, 0.0), r: 1.0 }, a, &light));
+        assert!(!may_block(Bounds::Sphere { c: DVec3::new(0.0, 13.0, 0.0), r: 1.0 }, a, light));
         // a floor below both cannot block; a ceiling between can
         let floor = Bounds::Plane { p: DVec3::new(0.0, -2.0, 0.0), n: DVec3::Y };
-        assert!(!may_block(floor, a, &light));
+        assert!(!may_block(floor, a, light));
         let ceiling = Bounds::Plane { p: DVec3::new(0.0, 5.0, 0.0), n: DVec3::NEG_Y };
-        assert!(may_block(ceiling, a, &light));
-        // directional light from above: a floor cannot block, a sphere above can
-        let sun = LightKind::Directional { direction: DVec3::NEG_Y };
-        assert!(!may_block(floor, a, &sun));
-        assert!(may_block(Bounds::Sphere { c: DVec3::new(0.5, 100.0, 0.0), r: 1.0 }, a, &sun));
-        assert!(!may_block(Bounds::Sphere { c: DVec3::new(0.5, -100.0, 0.0), r: 1.0 }, a, &sun));
+        assert!(may_block(ceiling, a, light));
+        // directional light from above (travelling along −y, ω_i = +y): a floor cannot block, a
+        // sphere above can
+        let sun = ShadowSource::Direction(DVec3::Y);
+        assert!(!may_block(floor, a, sun));
+        assert!(may_block(Bounds::Sphere { c: DVec3::new(0.5, 100.0, 0.0), r: 1.0 }, a, sun));
+        assert!(!may_block(Bounds::Sphere { c: DVec3::new(0.5, -100.0, 0.0), r: 1.0 }, a, sun));
         // for a floor A, a sphere above it can block; one below it cannot
-        assert!(may_block(Bounds::Sphere { c: DVec3::new(0.0, 1.0, 0.0), r: 0.5 }, floor, &light));
-        assert!(!may_block(Bounds::Sphere { c: DVec3::new(0.0, -5.0, 0.0), r: 0.5 }, floor, &light));
+        assert!(may_block(Bounds::Sphere { c: DVec3::new(0.0, 1.0, 0.0), r: 0.5 }, floor, light));
+        assert!(!may_block(Bounds::Sphere { c: DVec3::new(0.0, -5.0, 0.0), r: 0.5 }, floor, light));
     }
 }

@@ -205,6 +205,29 @@ impl LightKind {
     }
 }
 
+/// Where the shadow rays toward a light end, for the plan's skip rule (`plan::shadows`): the
+/// part of that rule that depends on the kind of light ([`Light::shadow_source`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ShadowSource {
+    /// A point light: every shadow ray ends at this point (a segment [p, L]).
+    Point(DVec3),
+    /// A light at infinity in one direction: shadow rays leave along this unit ω_i (toward
+    /// the light) to infinity.
+    Direction(DVec3),
+    /// An area or mesh light: its surface lies in the sphere of `center` and `radius`. Shadow
+    /// rays toward it are always traced; its surface may block other lights' shadow rays
+    /// (`render::emitter_hits`).
+    Extent {
+        /// Centre of the bounding sphere.
+        center: DVec3,
+        /// Radius of the bounding sphere.
+        radius: f64,
+    },
+    /// Light from every direction (environments; a mesh light without its triangles): shadow
+    /// rays are always traced.
+    Everywhere,
+}
+
 /// How the user gave a light's strength.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightUnit {
@@ -376,6 +399,20 @@ impl Light {
         }
     }
 
+    /// Where shadow rays toward this light end ([`ShadowSource`]).
+    pub fn shadow_source(&self) -> ShadowSource {
+        let extent = |(center, radius): (DVec3, f64)| ShadowSource::Extent { center, radius };
+        match self.kind {
+            LightKind::Point { position } => ShadowSource::Point(position),
+            LightKind::Directional { direction } => ShadowSource::Direction(-direction),
+            LightKind::Area { shape, .. } => extent(shape.bounds()),
+            LightKind::Mesh { .. } => {
+                self.mesh.as_ref().map_or(ShadowSource::Everywhere, |m| extent(m.bounds()))
+            }
+            LightKind::Environment | LightKind::EnvMap => ShadowSource::Everywhere,
+        }
+    }
+
     /// I(λ) (point) or E⊥(λ) (directional) at one wavelength, f64.
     pub fn spectral_value(&self, lambda: f64) -> f64 {
         self.scale * self.shape.spectrum.eval(lambda)
@@ -482,6 +519,23 @@ mod tests {
         let err =
             Light::new(pl, "e", &bright, LightUnit::IntensityScale(1e308), Attenuation::None).unwrap_err();
         assert!(err.to_string().contains("overflows"), "{err}");
+    }
+
+    #[test]
+    fn shadow_sources() {
+        let e = Spectrum::Constant(1.0);
+        let light = |kind, unit| Light::new(kind, "e", &e, unit, Attenuation::None).unwrap();
+        let q = DVec3::new(1.0, 2.0, 3.0);
+        let p = light(LightKind::Point { position: q }, LightUnit::IntensityScale(1.0));
+        assert_eq!(p.shadow_source(), ShadowSource::Point(q));
+        let d =
+            light(LightKind::Directional { direction: DVec3::NEG_Y * 2.0 }, LightUnit::IrradianceScale(1.0));
+        assert_eq!(d.shadow_source(), ShadowSource::Direction(DVec3::Y));
+        let shape = EmitterShape::Sphere { center: q, radius: 0.5 };
+        let a = light(LightKind::Area { shape, twosided: false }, LightUnit::RadianceScale(1.0));
+        assert_eq!(a.shadow_source(), ShadowSource::Extent { center: q, radius: 0.5 });
+        let env = light(LightKind::Environment, LightUnit::RadianceScale(1.0));
+        assert_eq!(env.shadow_source(), ShadowSource::Everywhere);
     }
 
     #[test]

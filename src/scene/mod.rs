@@ -26,7 +26,7 @@ use glam::DVec3;
 
 pub use camera::{Camera, Projection};
 pub use emitter::EmitterShape;
-pub use light::{Attenuation, Light, LightKind, LightSample, LightShape, LightUnit};
+pub use light::{Attenuation, Light, LightKind, LightSample, LightShape, LightUnit, ShadowSource};
 pub use spectral_mode::{Integration, SpectralMode};
 
 use crate::brdf::Brdf;

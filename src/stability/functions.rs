@@ -192,15 +192,9 @@ fn point_light(slice: usize, _count: usize, s: &mut RowStats) {
 }
 
 fn light_position(l: &Light) -> DVec3 {
-    match l.kind {
-        LightKind::Point { position } => position,
-        // The sweep builds point lights only; the others have no single position.
-        LightKind::Directional { .. }
-        | LightKind::Area { .. }
-        | LightKind::Environment
-        | LightKind::Mesh { .. }
-        | LightKind::EnvMap => DVec3::ZERO,
-    }
+    // The sweep builds point lights only; the others have no single position.
+    let LightKind::Point { position } = l.kind else { return DVec3::ZERO };
+    position
 }
 
 /// The renderer's g = I·f_att(d)·cosθ_i for a surface with normal +z at `p`
