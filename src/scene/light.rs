@@ -258,14 +258,12 @@ impl LightUnit {
     /// Whether a light of `kind` takes this unit (an error naming the units it takes).
     fn check_for(self, kind: LightKind) -> Result<(), InputError> {
         match (kind, self) {
-            (LightKind::Directional { .. }, LightUnit::IntensityScale(_) | LightUnit::PowerW(_)) => {
-                Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`"))
-            }
+            (
+                LightKind::Directional { .. },
+                LightUnit::IntensityScale(_) | LightUnit::PowerW(_) | LightUnit::RadianceScale(_),
+            ) => Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`")),
             (LightKind::Point { .. }, LightUnit::IrradianceScale(_) | LightUnit::RadianceScale(_)) => {
                 Err(InputError::msg("a point light takes `intensity_scale`, `power_w` or `luminous_scale`"))
-            }
-            (LightKind::Directional { .. }, LightUnit::RadianceScale(_)) => {
-                Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`"))
             }
             (
                 LightKind::Area { .. } | LightKind::Mesh { .. },
@@ -546,7 +544,14 @@ mod tests {
         let e = Spectrum::Constant(1.0);
         assert!(Light::new(p, "e", &e, LightUnit::IntensityScale(-1.0), Attenuation::None).is_err());
         let d = LightKind::Directional { direction: DVec3::NEG_Y };
-        assert!(Light::new(d, "e", &e, LightUnit::PowerW(1.0), Attenuation::None).is_err());
+        for unit in [LightUnit::IntensityScale(1.0), LightUnit::PowerW(1.0), LightUnit::RadianceScale(1.0)] {
+            let err = Light::new(d, "e", &e, unit, Attenuation::None).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "a directional light takes `irradiance_scale` or `luminous_scale`",
+                "{unit:?}"
+            );
+        }
         let pl = Light::new(p, "e", &e, LightUnit::IntensityScale(1.0), Attenuation::None).unwrap();
         for r in [-0.1, f64::NAN, f64::INFINITY] {
             assert!(pl.clone().with_radius(r).is_err(), "{r}");
