@@ -32,6 +32,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("XYZ        {:.9} {:.9} {:.9}", xyz.x, xyz.y, xyz.z);
     println!("xy         {:.6} {:.6}", xyz.x / sum, xyz.y / sum);
     println!("sRGB lin.  {:.6} {:.6} {:.6}", rgb.x, rgb.y, rgb.z);
-    println!("CIELAB     {:.4} {:.4} {:.4}", lab.x, lab.y, lab.z);
+    println!("CIELAB     {:.4} {:.4} {:.4}", lab.l, lab.a, lab.b);
     Ok(())
 }

@@ -82,7 +82,7 @@ fn xyz_srgb_lab_match_colour_science() {
         let (ex, el, er) = (
             max_abs(xyz, v3(&case["XYZ"])),
             max_abs(lin, v3(&case["srgb_linear"])),
-            max_abs(lab, v3(&case["lab"])),
+            lab.max_abs_diff(colour::Lab::from_array(v3(&case["lab"]).to_array())),
         );
         assert!(ex <= XYZ_TOL, "{what}: XYZ {xyz:?} vs {}", case["XYZ"]);
         assert!(el <= RGB_TOL, "{what}: linear sRGB {lin:?} vs {}", case["srgb_linear"]);
@@ -169,7 +169,8 @@ fn ciede2000_sharma_2005_all_34_pairs() {
     assert_eq!(pairs.len(), 34);
     let mut worst = 0.0f64;
     for (i, p) in pairs.iter().enumerate() {
-        let (a, b) = (v3(&p["lab1"]), v3(&p["lab2"]));
+        let lab = |v: &Value| colour::Lab::from_array(v3(v).to_array());
+        let (a, b) = (lab(&p["lab1"]), lab(&p["lab2"]));
         let d = colour::delta_e_2000(a, b);
         let published = p["published"].as_f64().unwrap();
         assert!((d - published).abs() <= 1e-4, "pair {}: {d} vs published {published}", i + 1);

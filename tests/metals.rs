@@ -48,7 +48,7 @@ struct Colour {
     xyz: DVec3,
     lin: DVec3,
     enc: DVec3,
-    lab: DVec3,
+    lab: colour::Lab,
 }
 
 fn colour_of(r: &Spectrum) -> Colour {
@@ -65,7 +65,10 @@ fn check(id: &str, what: &str, got: &Colour, want: &Value) -> f64 {
     assert!(e_xyz <= 1e-6, "{id} {what}: XYZ {:?} vs colour {:?} (Δ {e_xyz:.2e})", got.xyz, want["XYZ"]);
     assert!(d(got.lin, v3(&want["srgb_linear"])) <= 1e-8, "{id} {what}: linear sRGB");
     assert!(d(got.enc, v3(&want["srgb"])) <= 1e-8, "{id} {what}: sRGB");
-    assert!(d(got.lab, v3(&want["lab"])) <= 1e-6, "{id} {what}: Lab");
+    assert!(
+        got.lab.max_abs_diff(colour::Lab::from_array(v3(&want["lab"]).to_array())) <= 1e-6,
+        "{id} {what}: Lab"
+    );
     e_xyz
 }
 

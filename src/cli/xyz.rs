@@ -124,14 +124,14 @@ pub fn run(a: XyzArgs) -> Result<(), Error> {
                 "warning: {}: spectrum `{name}` has Y = {:.6} > 100, so L* = {:.3} > 100 is extrapolated past the white (emissive XYZ is absolute: equal energy of 1 gives Y = 100; scale the spectrum for Y ≤ 100)",
                 a.file.display(),
                 xyz.y,
-                lab.x
+                lab.l
             );
         }
         rows.push((name.clone(), xyz, colour::xyz_to_xy(xyz), lin, enc, lab));
     }
     if a.json {
         let arr: Vec<_> = rows.iter().map(|(n, xyz, xy, lin, enc, lab)| json!({
-            "name": n, "XYZ": v3(*xyz), "xy": xy, "srgb_linear": v3(*lin), "srgb": v3(*enc), "lab": v3(*lab),
+            "name": n, "XYZ": v3(*xyz), "xy": xy, "srgb_linear": v3(*lin), "srgb": v3(*enc), "lab": lab.to_array(),
         })).collect();
         super::out(&format!("{}\n", serde_json::to_string_pretty(&arr).expect("json")));
     } else {
@@ -142,7 +142,7 @@ pub fn run(a: XyzArgs) -> Result<(), Error> {
         for (n, xyz, xy, _lin, enc, lab) in &rows {
             s += &format!(
                 "{:<16} {:>10.5} {:>10.5} {:>10.5}  {:>8.5} {:>8.5}  {:>8.5} {:>8.5} {:>8.5}  {:>7.3} {:>7.3} {:>7.3}\n",
-                n, xyz.x, xyz.y, xyz.z, xy[0], xy[1], enc.x, enc.y, enc.z, lab.x, lab.y, lab.z
+                n, xyz.x, xyz.y, xyz.z, xy[0], xy[1], enc.x, enc.y, enc.z, lab.l, lab.a, lab.b
             );
         }
         super::out(&s);

@@ -14,8 +14,8 @@ fn rad(d: f64) -> f64 {
 
 /// ΔE00 between two L*a*b* colours.
 pub fn delta_e_2000(lab1: super::Lab, lab2: super::Lab) -> f64 {
-    let (l1, a1, b1) = (lab1.x, lab1.y, lab1.z);
-    let (l2, a2, b2) = (lab2.x, lab2.y, lab2.z);
+    let super::Lab { l: l1, a: a1, b: b1 } = lab1;
+    let super::Lab { l: l2, a: a2, b: b2 } = lab2;
     // (2)-(7)
     let c1 = a1.hypot(b1);
     let c2 = a2.hypot(b2);
@@ -82,8 +82,7 @@ pub fn delta_e_2000(lab1: super::Lab, lab2: super::Lab) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use glam::DVec3;
-
+    use super::super::Lab;
     use super::*;
 
     #[test]
@@ -96,11 +95,11 @@ mod tests {
             ([2.0776, 0.0795, -1.1350], [0.9033, -0.0636, -0.5514], 0.9082),
         ];
         for (a, b, d) in cases {
-            let v = delta_e_2000(DVec3::from_array(a), DVec3::from_array(b));
+            let v = delta_e_2000(Lab::from_array(a), Lab::from_array(b));
             assert!((v - d).abs() < 5e-5, "{a:?} {b:?}: {v} vs {d}");
-            let r = delta_e_2000(DVec3::from_array(b), DVec3::from_array(a));
+            let r = delta_e_2000(Lab::from_array(b), Lab::from_array(a));
             assert!((v - r).abs() < 1e-12, "symmetry");
         }
-        assert_eq!(delta_e_2000(DVec3::new(40.0, 10.0, -3.0), DVec3::new(40.0, 10.0, -3.0)), 0.0);
+        assert_eq!(delta_e_2000(Lab::new(40.0, 10.0, -3.0), Lab::new(40.0, 10.0, -3.0)), 0.0);
     }
 }

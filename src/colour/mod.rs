@@ -12,12 +12,11 @@ pub mod xyz;
 pub use crate::spectrum::observer::{Cmf, Observer, Xyz};
 
 /// Linear RGB in a named space (linear sRGB unless a function says otherwise), as opposed to
-/// [`Xyz`] and [`Lab`]. A name, not a new type.
+/// [`Xyz`]. A name, not a new type (like [`Xyz`], which the film and the estimators carry as a
+/// `DVec3`): its values meet exposure, clamping and the rgb modes' arithmetic as plain vectors.
 pub type LinearRgb = glam::DVec3;
-/// CIELAB (L*, a*, b*). A name, not a new type.
-pub type Lab = glam::DVec3;
 pub use delta_e::delta_e_2000;
 pub use image::{DeltaEStats, RgbImageView, image_delta_e, pixel_delta_e};
-pub use lab::{xyz_to_lab, xyz_to_lab_d65};
+pub use lab::{Lab, xyz_to_lab, xyz_to_lab_d65};
 pub use rgb_spaces::{Cat, RgbSpace};
 pub use xyz::{emissive_xyz, radiance_to_xyz, reflectance_xyz, xyz_to_xy};
