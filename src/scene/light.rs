@@ -205,6 +205,29 @@ impl LightKind {
     }
 }
 
+/// Where the shadow rays toward a light end, for the plan's skip rule (`plan::shadows`): the
+/// part of that rule that depends on the kind of light ([`Light::shadow_source`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ShadowSource {
+    /// A point light: every shadow ray ends at this point (a segment [p, L]).
+    Point(DVec3),
+    /// A light at infinity in one direction: shadow rays leave along this unit ω_i (toward
+    /// the light) to infinity.
+    Direction(DVec3),
+    /// An area or mesh light: its surface lies in the sphere of `center` and `radius`. Shadow
+    /// rays toward it are always traced; its surface may block other lights' shadow rays
+    /// (`render::emitter_hits`).
+    Extent {
+        /// Centre of the bounding sphere.
+        center: DVec3,
+        /// Radius of the bounding sphere.
+        radius: f64,
+    },
+    /// Light from every direction (environments; a mesh light without its triangles): shadow
+    /// rays are always traced.
+    Everywhere,
+}
+
 /// How the user gave a light's strength.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightUnit {
@@ -235,14 +258,12 @@ impl LightUnit {
     /// Whether a light of `kind` takes this unit (an error naming the units it takes).
     fn check_for(self, kind: LightKind) -> Result<(), InputError> {
         match (kind, self) {
-            (LightKind::Directional { .. }, LightUnit::IntensityScale(_) | LightUnit::PowerW(_)) => {
-                Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`"))
-            }
+            (
+                LightKind::Directional { .. },
+                LightUnit::IntensityScale(_) | LightUnit::PowerW(_) | LightUnit::RadianceScale(_),
+            ) => Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`")),
             (LightKind::Point { .. }, LightUnit::IrradianceScale(_) | LightUnit::RadianceScale(_)) => {
                 Err(InputError::msg("a point light takes `intensity_scale`, `power_w` or `luminous_scale`"))
-            }
-            (LightKind::Directional { .. }, LightUnit::RadianceScale(_)) => {
-                Err(InputError::msg("a directional light takes `irradiance_scale` or `luminous_scale`"))
             }
             (
                 LightKind::Area { .. } | LightKind::Mesh { .. },
@@ -376,6 +397,20 @@ impl Light {
         }
     }
 
+    /// Where shadow rays toward this light end ([`ShadowSource`]).
+    pub fn shadow_source(&self) -> ShadowSource {
+        let extent = |(center, radius): (DVec3, f64)| ShadowSource::Extent { center, radius };
+        match self.kind {
+            LightKind::Point { position } => ShadowSource::Point(position),
+            LightKind::Directional { direction } => ShadowSource::Direction(-direction),
+            LightKind::Area { shape, .. } => extent(shape.bounds()),
+            LightKind::Mesh { .. } => {
+                self.mesh.as_ref().map_or(ShadowSource::Everywhere, |m| extent(m.bounds()))
+            }
+            LightKind::Environment | LightKind::EnvMap => ShadowSource::Everywhere,
+        }
+    }
+
     /// I(λ) (point) or E⊥(λ) (directional) at one wavelength, f64.
     pub fn spectral_value(&self, lambda: f64) -> f64 {
         self.scale * self.shape.spectrum.eval(lambda)
@@ -485,6 +520,23 @@ mod tests {
     }
 
     #[test]
+    fn shadow_sources() {
+        let e = Spectrum::Constant(1.0);
+        let light = |kind, unit| Light::new(kind, "e", &e, unit, Attenuation::None).unwrap();
+        let q = DVec3::new(1.0, 2.0, 3.0);
+        let p = light(LightKind::Point { position: q }, LightUnit::IntensityScale(1.0));
+        assert_eq!(p.shadow_source(), ShadowSource::Point(q));
+        let d =
+            light(LightKind::Directional { direction: DVec3::NEG_Y * 2.0 }, LightUnit::IrradianceScale(1.0));
+        assert_eq!(d.shadow_source(), ShadowSource::Direction(DVec3::Y));
+        let shape = EmitterShape::Sphere { center: q, radius: 0.5 };
+        let a = light(LightKind::Area { shape, twosided: false }, LightUnit::RadianceScale(1.0));
+        assert_eq!(a.shadow_source(), ShadowSource::Extent { center: q, radius: 0.5 });
+        let env = light(LightKind::Environment, LightUnit::RadianceScale(1.0));
+        assert_eq!(env.shadow_source(), ShadowSource::Everywhere);
+    }
+
+    #[test]
     fn bad_lights() {
         let z = Spectrum::Constant(0.0);
         let p = LightKind::Point { position: DVec3::ZERO };
@@ -492,7 +544,14 @@ mod tests {
         let e = Spectrum::Constant(1.0);
         assert!(Light::new(p, "e", &e, LightUnit::IntensityScale(-1.0), Attenuation::None).is_err());
         let d = LightKind::Directional { direction: DVec3::NEG_Y };
-        assert!(Light::new(d, "e", &e, LightUnit::PowerW(1.0), Attenuation::None).is_err());
+        for unit in [LightUnit::IntensityScale(1.0), LightUnit::PowerW(1.0), LightUnit::RadianceScale(1.0)] {
+            let err = Light::new(d, "e", &e, unit, Attenuation::None).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "a directional light takes `irradiance_scale` or `luminous_scale`",
+                "{unit:?}"
+            );
+        }
         let pl = Light::new(p, "e", &e, LightUnit::IntensityScale(1.0), Attenuation::None).unwrap();
         for r in [-0.1, f64::NAN, f64::INFINITY] {
             assert!(pl.clone().with_radius(r).is_err(), "{r}");
