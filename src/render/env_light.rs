@@ -151,18 +151,14 @@ impl EnvLight {
         } else {
             match plan.mode {
                 SpectralMode::Auto => exact(scene, plan, &map, shape, &mut stats)?,
-                SpectralMode::Grid { step } => {
-                    let r = QuadratureRule::grid(step, observer, &light.shape.spectrum).map_err(input)?;
-                    let lanes = r.nodes.iter().map(|&l| l as f32).collect();
-                    EnvShade::Rule(Arc::new(r), lanes)
-                }
-                SpectralMode::Quadrature { k } => {
-                    let r =
-                        QuadratureRule::build(k as usize, observer, &light.shape.spectrum).map_err(input)?;
-                    let lanes = r.nodes.iter().map(|&l| l as f32).collect();
-                    EnvShade::Rule(Arc::new(r), lanes)
-                }
-                _ => EnvShade::MonteCarlo,
+                mode => match mode.node_rule(observer, &light.shape.spectrum) {
+                    Some(r) => {
+                        let r = r.map_err(input)?;
+                        let lanes = r.nodes.iter().map(|&l| l as f32).collect();
+                        EnvShade::Rule(Arc::new(r), lanes)
+                    }
+                    None => EnvShade::MonteCarlo,
+                },
             }
         };
         let scale = if plan.rgb.is_some() { map.scale } else { light.scale };

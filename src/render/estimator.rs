@@ -28,7 +28,6 @@ use crate::plan::precompute::TermData;
 use crate::plan::{Plan, Precompute, Precomputed};
 use crate::scene::{Scene, SpectralMode};
 use crate::spectrum::Spectrum;
-use crate::spectrum::quadrature::QuadratureRule;
 use crate::spectrum::sampling::stratified_u;
 
 /// One (shading point, light) pair to estimate: the material, the lit light (its index and ω_i
@@ -306,14 +305,9 @@ impl PerWavelength {
     fn new(scene: &Scene, plan: &Plan, mode: SpectralMode) -> Result<PerWavelength, InputError> {
         let observer = scene.settings.observer;
         let rules = LambdaRules::new(mode, &scene.lights, observer)?;
-        let amb_rule = match (&scene.ambient, mode) {
-            (Some(a), SpectralMode::Grid { step }) => {
-                Some(QuadratureRule::grid(step, observer, &a.radiance)?)
-            }
-            (Some(a), SpectralMode::Quadrature { k }) => {
-                Some(QuadratureRule::build(k as usize, observer, &a.radiance)?)
-            }
-            _ => None,
+        let amb_rule = match &scene.ambient {
+            Some(a) => mode.node_rule(observer, &a.radiance).transpose()?,
+            None => None,
         };
         let mut ambient_xyz = Vec::new();
         let mut ambient_spectrum = Vec::new();

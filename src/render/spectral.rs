@@ -13,22 +13,12 @@ use glam::{DVec3, Vec3};
 use super::stats::Counters;
 use crate::brdf::{Brdf, ScalarSpectral};
 use crate::colour::Observer;
-use crate::scene::{Light, SpectralMode};
+use crate::scene::{Integration, Light, SpectralMode};
 use crate::spectrum::quadrature::QuadratureRule;
-use crate::spectrum::sampling::{visible_pdf, visible_sample};
-use crate::spectrum::{LAMBDA_MAX, LAMBDA_MIN, Spectrum};
+use crate::spectrum::{McStrategy, Spectrum};
 
 /// Most wavelengths a Monte Carlo sample carries.
 pub const MAX_MC_LANES: usize = 64;
-
-/// Monte Carlo wavelength strategy.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum McStrategy {
-    /// Uniform hero with equally spaced rotations (Wilkie et al. 2014).
-    Hero,
-    /// cosh⁻² visible pdf with shifted u + j/N (Radziszewski et al. 2009; pbrt-v4, Mitsuba 3).
-    Visible,
-}
 
 /// The wavelengths of one Monte Carlo pixel sample.
 #[derive(Clone, Debug)]
@@ -46,16 +36,8 @@ impl McLambdas {
     pub fn new(strategy: McStrategy, n: usize, u: f64, observer: Observer) -> McLambdas {
         let cmf = observer.cmf();
         let mut out = McLambdas { n, lambda: [0.0; MAX_MC_LANES], w: [DVec3::ZERO; MAX_MC_LANES] };
-        let span = LAMBDA_MAX - LAMBDA_MIN;
         for j in 0..n {
-            let uj = (u + j as f64 / n as f64).fract();
-            let (l, pdf) = match strategy {
-                McStrategy::Hero => (LAMBDA_MIN + uj * span, 1.0 / span),
-                McStrategy::Visible => {
-                    let l = visible_sample(uj);
-                    (l, visible_pdf(l))
-                }
-            };
+            let (l, pdf) = strategy.lane(u, j, n);
             out.lambda[j] = l as f32;
             out.w[j] = if pdf > 0.0 { cmf.at(l) / (cmf.y_sum * n as f64 * pdf) } else { DVec3::ZERO };
         }
@@ -111,33 +93,21 @@ impl LambdaRules {
             LambdaRules::Deterministic { rules, lanes }
         };
         let shapes = lights.iter().map(|l| l.shape.clone()).collect();
-        Ok(match mode {
-            SpectralMode::Grid { step } => {
-                let rules = lights
-                    .iter()
-                    .map(|l| rule_for(l, &|s| QuadratureRule::grid(step, observer, s)))
-                    .collect::<Result<_, _>>()?;
-                det(rules)
-            }
-            SpectralMode::Quadrature { k } => {
-                let rules = lights
-                    .iter()
-                    .map(|l| rule_for(l, &|s| QuadratureRule::build(k as usize, observer, s)))
-                    .collect::<Result<_, _>>()?;
-                det(rules)
-            }
-            SpectralMode::Hero { n } => {
-                LambdaRules::MonteCarlo { strategy: McStrategy::Hero, n: n as usize, shapes }
-            }
-            SpectralMode::Visible { n } => {
-                LambdaRules::MonteCarlo { strategy: McStrategy::Visible, n: n as usize, shapes }
-            }
-            other => {
-                return Err(crate::error::InputError::msg(format!(
-                    "spectral mode {other} is not a per-wavelength mode"
-                )));
-            }
-        })
+        if let Some((strategy, n)) = mode.monte_carlo() {
+            return Ok(LambdaRules::MonteCarlo { strategy, n: n as usize, shapes });
+        }
+        let not_per_wavelength =
+            || crate::error::InputError::msg(format!("spectral mode {mode} is not a per-wavelength mode"));
+        if mode.integration() != Integration::Nodes {
+            return Err(not_per_wavelength());
+        }
+        let rules = lights
+            .iter()
+            .map(|l| {
+                rule_for(l, &|s| mode.node_rule(observer, s).unwrap_or_else(|| Err(not_per_wavelength())))
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(det(rules))
     }
 
     /// Number of distinct precomputed rules and their nodes (for `precompute.*`).

@@ -26,7 +26,6 @@ use crate::error::{Error, InputError};
 use crate::plan::bins::{BinGrid, BinPrecomputed, BinTerm};
 use crate::scene::{Filter, Scene, SpectralMode};
 use crate::spectrum::LAMBDA_MIN;
-use crate::spectrum::sampling::visible_pdf;
 
 /// Per pixel N bins of mean spectral radiance [W m⁻² sr⁻¹ nm⁻¹].
 #[derive(Clone, Debug)]
@@ -90,9 +89,9 @@ pub fn check(scene: &Scene, grid: &BinGrid) -> Result<(), Error> {
 /// How the bins of one sample are estimated.
 enum Binner {
     Exact(BinPrecomputed),
-    /// Monte Carlo: the pdf of the mode's wavelengths (uniform hero or visible).
+    /// Monte Carlo: the mode's wavelength strategy (its pdf weighs each splat).
     MonteCarlo {
-        visible: bool,
+        strategy: crate::spectrum::McStrategy,
     },
 }
 
@@ -104,10 +103,9 @@ pub fn render(
     stats: &mut super::Stats,
 ) -> Result<SpectralFilm, Error> {
     check(ctx.scene, grid)?;
-    let binner = match ctx.scene.settings.spectral {
-        SpectralMode::Hero { .. } => Binner::MonteCarlo { visible: false },
-        SpectralMode::Visible { .. } => Binner::MonteCarlo { visible: true },
-        _ => Binner::Exact(BinPrecomputed::new(ctx.plan, ctx.scene, grid)),
+    let binner = match ctx.scene.settings.spectral.monte_carlo() {
+        Some((strategy, _)) => Binner::MonteCarlo { strategy },
+        None => Binner::Exact(BinPrecomputed::new(ctx.plan, ctx.scene, grid)),
     };
     if let Binner::Exact(p) = &binner {
         stats.precompute += p.stats;
@@ -174,10 +172,10 @@ fn sample_bins(
     let pt = LitPoint { material, wo: wo_l, lit: &lit };
     match binner {
         Binner::Exact(pre) => exact_bins(ctx, grid, pre, &pt, &mut st.f, out),
-        Binner::MonteCarlo { visible } => {
+        Binner::MonteCarlo { strategy } => {
             if let Wavelengths::Sampled(mc) = ctx.estimator().wavelengths(sc, key, s, ctx.spp()) {
                 let lambda = &mc.lambda[..mc.n];
-                let pdf = |l: f64| if *visible { visible_pdf(l) } else { 1.0 / 470.0 };
+                let pdf = |l: f64| strategy.pdf(l);
                 let wts: Vec<f64> =
                     lambda.iter().map(|&l| 1.0 / (mc.n as f64 * pdf(l as f64) * grid.width())).collect();
                 mc_bins(ctx, grid, &pt, (lambda, &wts), &mut st.f, out);

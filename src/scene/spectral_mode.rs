@@ -1,9 +1,16 @@
 //! The spectral modes: how wavelength is integrated for each pixel sample. A mode's name, its
 //! parser, its one-line description and the kind of λ integration it does live here, so the
 //! plan and its printout ask the mode instead of matching on it (docs/architecture.md, "What a
-//! change touches"); a new mode is this file plus its estimator (`render::estimator`).
+//! change touches"). So do a fixed-node mode's rule ([`SpectralMode::node_rule`]) and a Monte
+//! Carlo mode's strategy ([`SpectralMode::monte_carlo`]), which the per-wavelength estimator,
+//! its ambient term, environment maps and the spectral EXR all build from: a new mode of either
+//! kind is this file (plus, for a new way of drawing wavelengths, its `McStrategy` in
+//! `spectrum::sampling`).
 
 use crate::error::InputError;
+use crate::spectrum::observer::Observer;
+use crate::spectrum::quadrature::QuadratureRule;
+use crate::spectrum::{McStrategy, Spectrum};
 
 /// How wavelength is integrated for each pixel sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -90,6 +97,29 @@ impl SpectralMode {
         }
     }
 
+    /// A fixed-node mode's rule for CMF × `light` (a light's normalised spectrum, or the
+    /// ambient radiance) under `observer`; `None` for a mode without fixed nodes.
+    pub fn node_rule(
+        &self,
+        observer: Observer,
+        light: &Spectrum,
+    ) -> Option<Result<QuadratureRule, InputError>> {
+        match *self {
+            SpectralMode::Grid { step } => Some(QuadratureRule::grid(step, observer, light)),
+            SpectralMode::Quadrature { k } => Some(QuadratureRule::build(k as usize, observer, light)),
+            _ => None,
+        }
+    }
+
+    /// A Monte Carlo mode's wavelength strategy and wavelengths per sample; `None` otherwise.
+    pub fn monte_carlo(&self) -> Option<(McStrategy, u32)> {
+        match *self {
+            SpectralMode::Hero { n } => Some((McStrategy::UniformHero, n)),
+            SpectralMode::Visible { n } => Some((McStrategy::Visible, n)),
+            _ => None,
+        }
+    }
+
     /// Do the wavelengths vary per sample (hero, visible)?
     pub fn is_monte_carlo(&self) -> bool {
         self.integration() == Integration::MonteCarlo
@@ -173,5 +203,24 @@ mod tests {
         assert_eq!(of("quadrature:6").describe(), "quadrature:6");
         assert!(of("rgb").describe().starts_with("rgb — three lanes"));
         assert!(of("rgb:point").describe().starts_with("rgb:point — three lanes"));
+    }
+
+    #[test]
+    fn each_kind_names_its_rule_or_its_strategy() {
+        let of = |s| SpectralMode::parse(s).unwrap();
+        let observer = Observer::Cie1931_2;
+        let white = Spectrum::Constant(1.0);
+        for s in ALL {
+            let m = of(s);
+            // a mode has fixed nodes exactly when it is a Nodes mode, drawn λ exactly when Monte Carlo
+            assert_eq!(m.node_rule(observer, &white).is_some(), m.integration() == Integration::Nodes, "{s}");
+            assert_eq!(m.monte_carlo().is_some(), m.is_monte_carlo(), "{s}");
+        }
+        assert_eq!(of("hero:4").monte_carlo(), Some((McStrategy::UniformHero, 4)));
+        assert_eq!(of("visible:3").monte_carlo(), Some((McStrategy::Visible, 3)));
+        let grid = of("grid:5").node_rule(observer, &white).unwrap().unwrap();
+        assert_eq!(grid.nodes.len(), 95); // 360, 365, ..., 830
+        let gauss = of("quadrature:6").node_rule(observer, &white).unwrap().unwrap();
+        assert_eq!(gauss.nodes.len(), 6);
     }
 }
