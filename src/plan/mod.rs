@@ -156,28 +156,12 @@ pub struct SampledLightPlan {
 impl SampledLightPlan {
     /// The lights with extent of `scene`.
     pub fn for_scene(scene: &Scene) -> Vec<SampledLightPlan> {
-        use crate::scene::LightKind;
         let mut out = Vec::new();
         for (i, l) in scene.lights.iter().enumerate() {
-            let (kind, strategy) = match l.kind {
-                LightKind::Area { shape, twosided } => (
-                    format!("area {}, {}", shape.name(), if twosided { "two-sided" } else { "one-sided" }),
-                    shape.strategy().to_string(),
-                ),
-                LightKind::Mesh { twosided, .. } => (
-                    format!(
-                        "area mesh `{}`, {}",
-                        l.mesh.as_ref().map_or("", |m| m.name.as_str()),
-                        if twosided { "two-sided" } else { "one-sided" }
-                    ),
-                    l.mesh.as_ref().map_or_else(String::new, |m| m.strategy()),
-                ),
-                LightKind::Environment => (
-                    "constant environment".to_string(),
-                    "cosine lobe about the shading normal, pdf cosθ/π".to_string(),
-                ),
-                LightKind::EnvMap => env_plan::kind_and_strategy(l),
-                _ => continue,
+            let (kind, strategy) = match (l.sampling_text(), l.kind) {
+                (Some(t), _) => t,
+                (None, crate::scene::LightKind::EnvMap) => env_plan::kind_and_strategy(l),
+                (None, _) => continue,
             };
             out.push(SampledLightPlan { light: i, kind, strategy, precomputed: None });
         }

@@ -30,8 +30,9 @@ use super::stats::Counters;
 use crate::brdf::sampling::BrdfSampler;
 use crate::geometry::{Frame, Hit, Ray};
 use crate::plan::Plan;
-use crate::scene::emitter::{ShapeHit, concentric_disk};
-use crate::scene::{Light, LightKind, Scene};
+use crate::scene::emitter::ShapeHit;
+use crate::scene::light_surface::environment_pdf;
+use crate::scene::{LightKind, Scene};
 use crate::spectrum::N_1NM;
 
 /// What direct lighting from sampled lights needs, built once per render.
@@ -78,68 +79,6 @@ pub struct ShadingPoint<'a> {
     pub wl: &'a Wavelengths,
 }
 
-/// A direction sampled toward a light.
-#[derive(Clone, Copy, Debug)]
-pub struct EmitterSample {
-    /// Unit direction toward the light.
-    pub wi: DVec3,
-    /// Solid-angle pdf.
-    pub pdf: f64,
-    /// The point a shadow ray ends at (`None`: to infinity).
-    pub target: Option<DVec3>,
-    /// Distance (∞ for the environment).
-    pub distance: f64,
-}
-
-/// Sample light `light` from `p` with shading normal `n` (unit) and uniforms `u`; `None` when
-/// the light does not emit toward `p` for this sample.
-pub fn sample_emitter(light: &Light, p: DVec3, n: DVec3, u: (f64, f64)) -> Option<EmitterSample> {
-    match light.kind {
-        LightKind::Area { shape, twosided } => {
-            let s = shape.sample(p, u)?;
-            if !twosided && s.n.dot(s.wi) >= 0.0 {
-                return None;
-            }
-            Some(EmitterSample { wi: s.wi, pdf: s.pdf, target: Some(s.p), distance: s.distance })
-        }
-        LightKind::Mesh { twosided, .. } => {
-            let s = light.mesh.as_ref()?.sample(p, u)?;
-            if !twosided && s.n.dot(s.wi) >= 0.0 {
-                return None;
-            }
-            Some(EmitterSample { wi: s.wi, pdf: s.pdf, target: Some(s.p), distance: s.distance })
-        }
-        LightKind::Environment => {
-            let (x, y) = concentric_disk(u);
-            let z = (1.0 - x * x - y * y).max(0.0).sqrt();
-            let (t1, t2) = crate::scene::emitter::orthonormal(n);
-            let wi = t1 * x + t2 * y + n * z;
-            (z > 0.0).then_some(EmitterSample {
-                wi,
-                pdf: z / std::f64::consts::PI,
-                target: None,
-                distance: f64::INFINITY,
-            })
-        }
-        _ => None,
-    }
-}
-
-/// The environment's light-sampling pdf of `wi` at shading normal `n`.
-#[inline]
-pub fn environment_pdf(n: DVec3, wi: DVec3) -> f64 {
-    n.dot(wi).max(0.0) / std::f64::consts::PI
-}
-
-/// Whether an area light emits toward the ray that met it at `h` travelling along `d`.
-#[inline]
-fn emits_toward(light: &Light, h: &ShapeHit, d: DVec3) -> bool {
-    match light.kind {
-        LightKind::Area { twosided, .. } | LightKind::Mesh { twosided, .. } => twosided || h.n.dot(d) < 0.0,
-        _ => false,
-    }
-}
-
 impl Direct {
     /// For `scene` and its plan (empty when it has no light with extent).
     pub fn new(scene: &Scene, plan: &Plan) -> Direct {
@@ -179,12 +118,12 @@ impl Direct {
         let mut best: Option<(usize, ShapeHit)> = None;
         for &li in &self.occluders {
             let tm = best.map_or(t_max, |(_, h)| h.t);
-            if let Some(h) = super::emitter_hits::intersect_light(&scene.lights[li], o, d, 0.0, tm) {
+            if let Some(h) = scene.lights[li].intersect_surface(o, d, 0.0, tm) {
                 best = Some((li, h));
             }
         }
         let (li, h) = best?;
-        Some(if emits_toward(&scene.lights[li], &h, d) { Ok((li, h)) } else { Err(()) })
+        Some(if scene.lights[li].emits_toward(&h, d) { Ok((li, h)) } else { Err(()) })
     }
 
     /// What a camera ray sees of the emitters: `Some(xyz)` when an area light is nearer than
@@ -241,7 +180,7 @@ impl Direct {
                 continue;
             }
             let u = stratified_2d(seed, key, s, spp, dim::LIGHT + k as u32);
-            let Some(es) = sample_emitter(light, p, n, u) else { continue };
+            let Some(es) = light.sample_from(p, n, u) else { continue };
             let wi = es.wi.as_vec3();
             if hit.ng.dot(wi) <= 0.0 {
                 continue;
@@ -298,7 +237,7 @@ impl Direct {
         let mut xyz = DVec3::ZERO;
         match self.nearest_emitter(sc, o, d, t_geo) {
             Some(Ok((li, h))) => {
-                let pl = super::emitter_hits::light_pdf(&sc.lights[li], p, (h.p - p).normalize(), &h);
+                let pl = sc.lights[li].surface_pdf(p, (h.p - p).normalize(), &h);
                 let g = sc.lights[li].scale * wi_l.z as f64 * power_heuristic(pb, pl) / pb;
                 let lit = LitLight { light: li, wi_l, g, distance: h.t };
                 xyz += self.contribution(ctx, pt, lit, scratch, counters);

@@ -9,6 +9,7 @@ pub mod camera;
 pub mod emitter;
 pub mod envmap;
 pub mod light;
+pub mod light_surface;
 pub mod mesh_emitter;
 pub mod mitsuba;
 pub mod spectral_mode;
