@@ -41,7 +41,7 @@ pub fn light_pdf(light: &Light, p: DVec3, wi: DVec3, hit: &ShapeHit) -> f64 {
 /// Whether the surface of any area or mesh light in `lights` (indices into `scene.lights`) lies
 /// on the shadow ray `ray` within its range.
 pub fn emitters_block(scene: &Scene, lights: &[usize], ray: &Ray) -> bool {
-    if !ray.is_valid() {
+    if lights.is_empty() || !ray.is_valid() {
         return false;
     }
     let (o, d) = (ray.o.as_dvec3(), ray.d.as_dvec3());

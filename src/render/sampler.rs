@@ -46,17 +46,49 @@ pub fn uniform(seed: u64, pixel: u64, sample: u32, dimension: u32) -> f64 {
 }
 
 /// Kensler's permute(i, l, p): a bijection of [0, l) selected by p.
-pub fn permute(mut i: u32, l: u32, p: u32) -> u32 {
+pub fn permute(i: u32, l: u32, p: u32) -> u32 {
     debug_assert!(l > 0 && i < l);
+    permute_masked(i, Len::new(l), p)
+}
+
+/// A permutation length `l` with what Kensler's loop derives from it alone: the mask `w` of
+/// all bits below l's highest (`l − 1` with every lower bit set), and, when l is a power of
+/// two, `l − 1` for the final reduction (`x % l = x & (l − 1)`, the same bits without a
+/// division).
+#[derive(Clone, Copy, Debug)]
+struct Len {
+    l: u32,
+    w: u32,
+    /// `l − 1` when l is a power of two, else 0 (then `% l` divides).
+    pow2_mask: u32,
+}
+
+impl Len {
+    fn new(l: u32) -> Len {
+        let mut w = l.wrapping_sub(1);
+        w |= w >> 1;
+        w |= w >> 2;
+        w |= w >> 4;
+        w |= w >> 8;
+        w |= w >> 16;
+        let pow2_mask = if l.is_power_of_two() { l - 1 } else { 0 };
+        Len { l, w, pow2_mask }
+    }
+
+    /// `x % l`.
+    #[inline]
+    fn reduce(&self, x: u32) -> u32 {
+        if self.pow2_mask != 0 { x & self.pow2_mask } else { x % self.l }
+    }
+}
+
+/// [`permute`] with the length's constants computed once ([`Len`]).
+#[inline]
+fn permute_masked(mut i: u32, len: Len, p: u32) -> u32 {
+    let (l, w) = (len.l, len.w);
     if l == 1 {
         return 0;
     }
-    let mut w = l - 1;
-    w |= w >> 1;
-    w |= w >> 2;
-    w |= w >> 4;
-    w |= w >> 8;
-    w |= w >> 16;
     loop {
         i ^= p;
         i = i.wrapping_mul(0xe170893d);
@@ -80,7 +112,27 @@ pub fn permute(mut i: u32, l: u32, p: u32) -> u32 {
             break;
         }
     }
-    (i.wrapping_add(p)) % l
+    len.reduce(i.wrapping_add(p))
+}
+
+/// `x / d` for a small positive integer `d`, as `x · (1/d)` when 1/d is exact (d a power of
+/// two: then both are the correctly rounded x/d, the same bits) and as a division otherwise.
+#[derive(Clone, Copy, Debug)]
+struct Divisor {
+    d: f64,
+    /// `1/d` when it is exact, else 0.
+    inv: f64,
+}
+
+impl Divisor {
+    fn new(d: u32) -> Divisor {
+        Divisor { d: d as f64, inv: if d.is_power_of_two() { 1.0 / d as f64 } else { 0.0 } }
+    }
+
+    #[inline]
+    fn div(&self, x: f64) -> f64 {
+        if self.inv != 0.0 { x * self.inv } else { x / self.d }
+    }
 }
 
 /// Position of sample `s` of `n` inside its pixel, in [0, 1)²; (0.5, 0.5) when n = 1.
@@ -104,10 +156,15 @@ pub fn stratified_2d(seed: u64, pixel: u64, s: u32, n: u32, dimension: u32) -> (
 /// only the shared ones are hoisted), so batching a pixel's samples changes no image.
 #[derive(Clone, Copy, Debug)]
 pub struct PixelPattern {
-    n: u32,
-    m: u32,
-    k: u32,
-    p: u32,
+    n: Len,
+    m: Len,
+    k: Len,
+    /// log2 m when m is a power of two (`s / m = s >> shift`), else `u32::MAX` (divide).
+    m_shift: u32,
+    /// `p·0x51633e2d`, `p·0xa511e9b3`, `p·0x63d83595`: the keys of the three permutations.
+    keys: [u32; 3],
+    m_div: Divisor,
+    k_div: Divisor,
     dimension: u32,
     /// `splitmix64(splitmix64(seed ^ C) ^ pixel)`: the first two rounds of [`hash`].
     key: u64,
@@ -117,14 +174,24 @@ impl PixelPattern {
     /// The pattern of `n` samples of pixel `pixel` for `dimension` (n ≤ 1: the pixel centre).
     pub fn new(seed: u64, pixel: u64, n: u32, dimension: u32) -> PixelPattern {
         let key = splitmix64(splitmix64(seed ^ 0x5851_F42D_4C95_7F2D) ^ pixel);
-        if n <= 1 {
-            return PixelPattern { n, m: 1, k: 1, p: 0, dimension, key };
-        }
         // m × k grid with m·k ≥ n, as square as possible (Kensler's cmj with a = 1)
-        let m = (n as f64).sqrt().floor().max(1.0) as u32;
-        let k = n.div_ceil(m);
-        let p = (splitmix64(key ^ dimension as u64) >> 32) as u32;
-        PixelPattern { n, m, k, p, dimension, key }
+        let (m, k, p) = if n <= 1 {
+            (1, 1, 0)
+        } else {
+            let m = (n as f64).sqrt().floor().max(1.0) as u32;
+            (m, n.div_ceil(m), (splitmix64(key ^ dimension as u64) >> 32) as u32)
+        };
+        PixelPattern {
+            n: Len::new(n),
+            m: Len::new(m),
+            k: Len::new(k),
+            m_shift: if m.is_power_of_two() { m.trailing_zeros() } else { u32::MAX },
+            keys: [p.wrapping_mul(0x51633e2d), p.wrapping_mul(0xa511e9b3), p.wrapping_mul(0x63d83595)],
+            m_div: Divisor::new(m),
+            k_div: Divisor::new(k),
+            dimension,
+            key,
+        }
     }
 
     /// A uniform float in [0, 1) for (sample, dimension): [`uniform`] with the pixel's key.
@@ -137,18 +204,22 @@ impl PixelPattern {
     /// Position of sample `s` in [0, 1)²; (0.5, 0.5) when n ≤ 1.
     #[inline]
     pub fn position(&self, s: u32) -> (f64, f64) {
-        let (n, m, k, p) = (self.n, self.m, self.k, self.p);
-        if n <= 1 {
+        if self.n.l <= 1 {
             return (0.5, 0.5);
         }
-        let s = permute(s, n, p.wrapping_mul(0x51633e2d));
-        let sx = permute(s % m, m, p.wrapping_mul(0xa511e9b3));
-        let sy = permute(s / m, k, p.wrapping_mul(0x63d83595));
+        let s = permute_masked(s, self.n, self.keys[0]);
+        let (col, row) = if self.m_shift != u32::MAX {
+            (s & self.m.pow2_mask, s >> self.m_shift)
+        } else {
+            (s % self.m.l, s / self.m.l)
+        };
+        let sx = permute_masked(col, self.m, self.keys[1]);
+        let sy = permute_masked(row, self.k, self.keys[2]);
         let jx = self.uniform(s, self.dimension);
         let jy = self.uniform(s, self.dimension + 100);
-        let x = (s % m) as f64 + (sy as f64 + jx) / k as f64;
-        let y = (s / m) as f64 + (sx as f64 + jy) / m as f64;
-        ((x / m as f64).min(1.0 - f64::EPSILON), (y / k as f64).min(1.0 - f64::EPSILON))
+        let x = col as f64 + self.k_div.div(sy as f64 + jx);
+        let y = row as f64 + self.m_div.div(sx as f64 + jy);
+        (self.m_div.div(x).min(1.0 - f64::EPSILON), self.k_div.div(y).min(1.0 - f64::EPSILON))
     }
 }
 
@@ -175,7 +246,7 @@ mod tests {
     #[test]
     fn pixel_pattern_has_the_bits_of_per_sample_cmj() {
         for (seed, pixel) in [(0u64, 0u64), (7, 123_456), (u64::MAX, 99)] {
-            for n in [2u32, 3, 4, 7, 16, 64, 100] {
+            for n in [2u32, 3, 4, 7, 8, 16, 32, 64, 100, 256, 1024] {
                 for d in [dim::PIXEL, dim::LIGHT + 3] {
                     let pat = PixelPattern::new(seed, pixel, n, d);
                     for s in 0..n {
