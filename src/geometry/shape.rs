@@ -94,15 +94,27 @@ impl AnalyticShape {
     /// Object-space ray (f64); `t` is the same in both spaces.
     #[inline]
     fn object_ray(&self, ray: &Ray) -> (DVec3, DVec3) {
-        let inv = self.to_world.inverse_matrix();
-        (inv.transform_point3(ray.o.as_dvec3()), inv.transform_vector3(ray.d.as_dvec3()))
+        (self.object_origin(ray.o), self.to_world.inverse_matrix().transform_vector3(ray.d.as_dvec3()))
+    }
+
+    /// A ray origin in object space (f64): the origin part of the object-space ray, which rays
+    /// sharing an origin (a pinhole camera's) can compute once.
+    #[inline]
+    pub fn object_origin(&self, o: Vec3) -> DVec3 {
+        self.to_world.inverse_matrix().transform_point3(o.as_dvec3())
     }
 
     /// The nearest `t` in `(ray.t_min, ray.t_max)` where the ray meets the surface.
     #[inline]
     pub fn intersect_t(&self, ray: &Ray) -> Option<f64> {
         let (o, d) = self.object_ray(ray);
-        let (t_min, t_max) = (ray.t_min as f64, ray.t_max as f64);
+        self.intersect_object(o, d, ray.t_min, ray.t_max)
+    }
+
+    /// [`Self::intersect_t`] of the object-space ray `o + t·d` over `(t_min, t_max)`.
+    #[inline]
+    pub fn intersect_object(&self, o: DVec3, d: DVec3, t_min: f32, t_max: f32) -> Option<f64> {
+        let (t_min, t_max) = (t_min as f64, t_max as f64);
         let inside = |t: f64| t > t_min && t < t_max;
         match self.kind {
             ShapeKind::Sphere => {
@@ -157,6 +169,12 @@ impl AnalyticShape {
     /// when not needed); every other field has the bits of [`Self::hit`].
     pub fn hit_with(&self, ray: &Ray, t: f64, object: u32, needs: HitNeeds) -> Hit {
         let (o, d) = self.object_ray(ray);
+        self.hit_object(o, d, t, object, needs)
+    }
+
+    /// [`Self::hit_with`] of the object-space ray `o + t·d` (the one [`Self::intersect_object`]
+    /// solved): the same bits, without transforming the ray again.
+    pub fn hit_object(&self, o: DVec3, d: DVec3, t: f64, object: u32, needs: HitNeeds) -> Hit {
         let mut p = o + d * t;
         let (n, uv, dpdu) = match self.kind {
             ShapeKind::Sphere => {

@@ -6,7 +6,7 @@
 //! tested one by one (scenes have a handful); all mesh triangles share one BVH, built only when
 //! the scene has meshes. All queries take `&self`, allocate nothing and may run on many threads.
 
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 use super::bvh::{BvhHit, MeshBvh};
 use super::hit::{Hit, HitNeeds};
@@ -14,6 +14,14 @@ use super::mesh::{TriangleMesh, face_normal};
 use super::ray::Ray;
 use super::shape::AnalyticShape;
 use super::triangle::hit_point;
+
+/// A ray origin with its object-space image under each analytic shape of a [`World`]
+/// ([`World::shared_origin`]).
+#[derive(Clone, Debug, Default)]
+pub struct SharedOrigin {
+    o: Vec3,
+    objects: Vec<DVec3>,
+}
 
 /// One object of the scene.
 #[derive(Clone, Debug)]
@@ -131,30 +139,55 @@ impl World {
 
     /// The closest hit with `ray.t_min < t < ray.t_max`, or `None` (also for an invalid ray).
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.intersect_origins(ray, None)
+    }
+
+    /// The object-space image of the ray origin `o` under every analytic shape, for
+    /// [`World::intersect_from`]: a pinhole camera's rays share it.
+    pub fn shared_origin(&self, o: Vec3) -> SharedOrigin {
+        SharedOrigin { o, objects: self.analytic.iter().map(|(_, s)| s.object_origin(o)).collect() }
+    }
+
+    /// [`World::intersect`] (the same bits) of a ray that may start at `origin.o`: then the
+    /// shapes' object-space origins come from `origin` instead of being transformed again.
+    pub fn intersect_from(&self, ray: &Ray, origin: &SharedOrigin) -> Option<Hit> {
+        let shared = (ray.o == origin.o && origin.objects.len() == self.analytic.len())
+            .then_some(origin.objects.as_slice());
+        self.intersect_origins(ray, shared)
+    }
+
+    /// [`World::intersect`] with the analytic shapes' object-space origins given, if known.
+    fn intersect_origins(&self, ray: &Ray, origins: Option<&[DVec3]>) -> Option<Hit> {
         if !ray.is_valid() {
             return None;
         }
-        let mut best: Option<(f64, usize)> = None;
-        let mut r = *ray;
+        let mut best: Option<(f64, usize, DVec3, DVec3)> = None;
+        let mut t_max = ray.t_max;
+        let d32 = ray.d.as_dvec3();
         for (k, (_, s)) in self.analytic.iter().enumerate() {
-            if let Some(t) = s.intersect_t(&r)
-                && best.is_none_or(|(bt, _)| t < bt)
+            let o = match origins {
+                Some(os) => os[k],
+                None => s.object_origin(ray.o),
+            };
+            let d = s.to_world().inverse_matrix().transform_vector3(d32);
+            if let Some(t) = s.intersect_object(o, d, ray.t_min, t_max)
+                && best.is_none_or(|(bt, ..)| t < bt)
             {
-                best = Some((t, k));
+                best = Some((t, k, o, d));
                 // Keep the f64 root exact for the final hit; shrink the range conservatively.
-                r.t_max = (t as f32).next_up().min(r.t_max);
+                t_max = (t as f32).next_up().min(t_max);
             }
         }
         if let Some(bvh) = &self.bvh
-            && let Some(bh) = bvh.intersect(ray, r.t_max)
-            && best.is_none_or(|(bt, _)| (bh.hit.t as f64) < bt)
+            && let Some(bh) = bvh.intersect(ray, t_max)
+            && best.is_none_or(|(bt, ..)| (bh.hit.t as f64) < bt)
             && let Some(Shape::Mesh(m)) = self.shapes.get(bh.slot.object as usize)
         {
             return Some(mesh_hit(m, &bh));
         }
-        let (t, k) = best?;
+        let (t, k, o, d) = best?;
         let (obj, s) = &self.analytic[k];
-        Some(s.hit_with(ray, t, *obj, self.needs))
+        Some(s.hit_object(o, d, t, *obj, self.needs))
     }
 
     /// True when anything blocks `ray` for `t_min < t < t_max`.

@@ -74,6 +74,9 @@ pub struct Context<'a> {
     direct: super::direct::Direct,
     /// The camera's primary rays with its constants computed once.
     rays: crate::scene::camera::RayGenerator,
+    /// The camera position in each analytic shape's object space (the origin of every
+    /// perspective camera ray).
+    camera_origin: crate::geometry::SharedOrigin,
     /// Textured materials (empty without textures: no texture work).
     textures: super::texturing::SceneTextures,
 }
@@ -95,8 +98,20 @@ impl<'a> Context<'a> {
             if needs_exact_vertices { Some(Estimator::exact_for(scene, plan)?) } else { None };
         let direct = super::direct::Direct::new(scene, plan).with_envmaps(scene, plan)?;
         let rays = scene.camera.rays();
+        let camera_origin = world.shared_origin(scene.camera.position.as_vec3());
         let textures = super::texturing::SceneTextures::new(scene, plan)?;
-        Ok(Context { scene, world, plan, estimator, vertex_estimator, surfaces, direct, rays, textures })
+        Ok(Context {
+            scene,
+            world,
+            plan,
+            estimator,
+            vertex_estimator,
+            surfaces,
+            direct,
+            rays,
+            camera_origin,
+            textures,
+        })
     }
 
     /// Write the precomputation counters into `stats`.
@@ -275,7 +290,7 @@ impl<'a> Context<'a> {
     /// The camera hit with normals on the viewer's side; `Err(())` for a covered but unseen
     /// (back-facing, one-sided) surface.
     pub(super) fn visible_hit(&self, ray: &Ray) -> Option<Result<(Hit, Vec3), ()>> {
-        let mut hit = self.world.intersect(ray)?;
+        let mut hit = self.world.intersect_from(ray, &self.camera_origin)?;
         let mat = &self.scene.materials[self.scene.objects[hit.object as usize].material];
         let wo = -ray.d.normalize();
         if hit.ng.dot(wo) <= 0.0 {
@@ -314,7 +329,7 @@ impl<'a> Context<'a> {
         let (film, ray, key) = self.camera_ray(pat, px, py, s);
         counters.camera_rays += 1;
         if self.direct.active() {
-            let t = self.world.intersect(&ray).map(|h| h.t);
+            let t = self.world.intersect_from(&ray, &self.camera_origin).map(|h| h.t);
             if let Some(xyz) = self.direct.camera(self.scene, &ray, t) {
                 return SampleValue { film, xyz, coverage: if t.is_some() { 1.0 } else { 0.0 } };
             }
