@@ -120,6 +120,9 @@ impl AnalyticShape {
             ShapeKind::Sphere => {
                 let a = d.length_squared();
                 let b = o.dot(d); // half the linear coefficient
+                if sphere_surely_missed(o, a, b, t_min) {
+                    return None;
+                }
                 let l = o - d * (b / a);
                 let ll = l.length();
                 let disc = a * (1.0 - ll) * (1.0 + ll);
@@ -142,7 +145,9 @@ impl AnalyticShape {
                 }
             }
             ShapeKind::Rectangle | ShapeKind::Disk | ShapeKind::Plane => {
-                if d.z == 0.0 {
+                // o.z and d.z of one sign: the plane lies behind the origin (t ≤ 0), which
+                // `t_min ≥ 0` excludes without the division
+                if d.z == 0.0 || (t_min >= 0.0 && o.z * d.z > 0.0) {
                     return None;
                 }
                 let t = -o.z / d.z;
@@ -247,6 +252,31 @@ impl AnalyticShape {
         }
         self.intersect_t(ray).map(|t| self.hit(ray, t, object))
     }
+}
+
+/// Whether the unit-sphere quadratic of `o + t·d` (`a = |d|²`, `b = o·d`) surely has no root in
+/// `t > t_min`, decided without the division and square roots of its solution, so that
+/// [`AnalyticShape::intersect_object`] would return `None` for it anyway (the same result for
+/// every ray):
+/// * the plain discriminant `b² − a c` (`c = |o|² − 1`; the same value as the cancellation-free
+///   `a (1 − |l|)(1 + |l|)` in exact arithmetic) is below `−10⁻⁹ (b² + a (|o|² + 1))`. Both forms
+///   are within a few dozen f64 ulps of that scale of their exact value (`|l| ≤ |o|`; Haines
+///   et al., *Ray Tracing Gems* ch. 7), far inside the margin, so the solver's discriminant is
+///   negative too. `a ≥ 10⁻¹⁵⁰` keeps the products clear of underflow; an overflow makes the
+///   bound infinite and the test false;
+/// * the origin is outside (`c > 0`) and the ray points away (`b > 0`): both computed roots
+///   `q/a` and `c/q` then have `q < 0` and are ≤ 0, which `t_min ≥ 0` excludes.
+#[inline]
+fn sphere_surely_missed(o: DVec3, a: f64, b: f64, t_min: f64) -> bool {
+    if !(a >= 1e-150) {
+        return false;
+    }
+    let oo = o.length_squared();
+    let c = oo - 1.0;
+    if t_min >= 0.0 && c > 0.0 && b > 0.0 {
+        return true;
+    }
+    b * b - a * c < -1e-9 * (b * b + a * (oo + 1.0))
 }
 
 /// Rounding an f64 to f32: relative error at most 2⁻²⁴.
