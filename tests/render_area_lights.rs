@@ -214,3 +214,20 @@ fn bad_lights_with_extent_are_located_errors() {
         assert!(e.contains(want) && e.starts_with("l.toml:"), "{light}:\n got {e}\nwant {want}");
     }
 }
+
+#[test]
+fn an_area_light_is_opaque_to_the_shadow_rays_of_other_lights() {
+    // a point light 3 above the point, hidden behind a small emitting sphere 1 above it: the
+    // point light adds nothing (its shadow ray meets the sphere light's surface), while on
+    // its own it lights the point (render::emitter_hits)
+    let sphere = "type = \"area\"\nshape = \"sphere\"\ncenter = [0, 1, 0]\nradius = 0.25\nspectrum = \"E\"\nluminous_scale = 1.0";
+    let point = "type = \"point\"\nposition = [0, 3, 0]\nintensity_scale = 1";
+    let alone = y(&scene(sphere, LAMBERT, 16));
+    let point_alone = y(&scene(point, LAMBERT, 16));
+    let both = y(&scene(&format!("{sphere}\n\n[[lights]]\n{point}"), LAMBERT, 16));
+    assert!(point_alone > 0.0 && alone > 0.0, "{point_alone} {alone}");
+    assert!(
+        (both - alone).abs() < 1e-3 * point_alone,
+        "both {both}, sphere alone {alone}, point {point_alone}"
+    );
+}

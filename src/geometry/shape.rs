@@ -114,15 +114,34 @@ impl AnalyticShape {
     /// [`Self::intersect_t`] of the object-space ray `o + t·d` over `(t_min, t_max)`.
     #[inline]
     pub fn intersect_object(&self, o: DVec3, d: DVec3, t_min: f32, t_max: f32) -> Option<f64> {
+        if self.surely_missed(o, d, t_min as f64) {
+            return None;
+        }
+        self.solve(o, d, t_min, t_max)
+    }
+
+    /// Whether [`Self::solve`] surely returns `None` for the object-space ray, decided without
+    /// its divisions and square roots (the same result for every ray, only sooner):
+    /// * sphere: [`sphere_surely_missed`];
+    /// * flat shapes: `o.z` and `d.z` of one sign put the plane behind the origin (the computed
+    ///   `t = −o.z/d.z` is ≤ 0), which `t_min ≥ 0` excludes.
+    #[inline]
+    fn surely_missed(&self, o: DVec3, d: DVec3, t_min: f64) -> bool {
+        match self.kind {
+            ShapeKind::Sphere => sphere_surely_missed(o, d.length_squared(), o.dot(d), t_min),
+            _ => t_min >= 0.0 && o.z * d.z > 0.0,
+        }
+    }
+
+    /// The nearest root in `(t_min, t_max)` of the object-space ray on the canonical surface.
+    #[inline]
+    fn solve(&self, o: DVec3, d: DVec3, t_min: f32, t_max: f32) -> Option<f64> {
         let (t_min, t_max) = (t_min as f64, t_max as f64);
         let inside = |t: f64| t > t_min && t < t_max;
         match self.kind {
             ShapeKind::Sphere => {
                 let a = d.length_squared();
                 let b = o.dot(d); // half the linear coefficient
-                if sphere_surely_missed(o, a, b, t_min) {
-                    return None;
-                }
                 let l = o - d * (b / a);
                 let ll = l.length();
                 let disc = a * (1.0 - ll) * (1.0 + ll);
@@ -145,9 +164,7 @@ impl AnalyticShape {
                 }
             }
             ShapeKind::Rectangle | ShapeKind::Disk | ShapeKind::Plane => {
-                // o.z and d.z of one sign: the plane lies behind the origin (t ≤ 0), which
-                // `t_min ≥ 0` excludes without the division
-                if d.z == 0.0 || (t_min >= 0.0 && o.z * d.z > 0.0) {
+                if d.z == 0.0 {
                     return None;
                 }
                 let t = -o.z / d.z;
@@ -296,6 +313,41 @@ mod tests {
 
     fn ray(o: [f32; 3], d: [f32; 3]) -> Ray {
         Ray::new(Vec3::from(o), Vec3::from(d))
+    }
+
+    /// A deterministic stream of floats in [−1, 1) for the ray sweeps below.
+    fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut k = seed;
+        move || {
+            k = k.wrapping_add(1);
+            2.0 * crate::render::sampler::uniform(seed, k, 0, 0) - 1.0
+        }
+    }
+
+    #[test]
+    fn sure_misses_are_misses_of_the_solver() {
+        // rays aimed near the silhouette (grazing, tangent within rounding), away from it and
+        // through it, from outside and inside, with t_min 0 and below 0: the early rejection
+        // must never change the solver's answer, and must fire on most clear misses
+        let mut u = unit_stream(7);
+        let (mut rejected, mut clear_misses) = (0, 0);
+        for kind in [ShapeKind::Sphere, ShapeKind::Rectangle, ShapeKind::Disk, ShapeKind::Plane] {
+            let s = AnalyticShape::transformed(kind, Transform::default());
+            for i in 0..20_000 {
+                let o = DVec3::new(u(), u(), u()) * [0.5, 3.0, 1e3][i % 3];
+                let target = DVec3::new(u(), u(), u()).normalize() * (1.0 + 1e-9 * u());
+                let d = if i % 5 == 0 { DVec3::new(u(), u(), u()) } else { target - o };
+                let t_min = if i % 7 == 0 { -1.0 } else { 0.0 };
+                let solved = s.solve(o, d, t_min, f32::INFINITY);
+                let early = s.surely_missed(o, d, t_min as f64);
+                assert!(!early || solved.is_none(), "{kind:?} o={o} d={d}: a hit rejected");
+                let got = s.intersect_object(o, d, t_min, f32::INFINITY);
+                assert_eq!(got.map(f64::to_bits), solved.map(f64::to_bits));
+                clear_misses += solved.is_none() as u32;
+                rejected += early as u32;
+            }
+        }
+        assert!(rejected * 3 > clear_misses, "{rejected} of {clear_misses} misses rejected early");
     }
 
     #[test]

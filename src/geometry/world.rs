@@ -241,3 +241,35 @@ fn mesh_hit(m: &TriangleMesh, bh: &BvhHit) -> Hit {
     let (object, primitive) = (bh.slot.object, bh.slot.primitive);
     Hit { t: th.t, p, p_error, ng, ns, uv, dpdu, object, primitive, bary: Vec3::from(b) }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intersect_from_a_shared_origin_has_the_bits_of_intersect() {
+        let shapes: Vec<Shape> = vec![
+            AnalyticShape::sphere(Vec3::new(-1.2, 0.0, 0.0), 1.0).unwrap().into(),
+            AnalyticShape::sphere(Vec3::new(1.1, 0.3, -0.5), 0.7).unwrap().into(),
+            AnalyticShape::plane(Vec3::new(0.0, -1.0, 0.0), Vec3::Y).unwrap().into(),
+        ];
+        let world = World::new(shapes);
+        let eye = Vec3::new(0.1, 2.5, 6.0);
+        let shared = world.shared_origin(eye);
+        let elsewhere = Vec3::new(-3.0, 1.0, 4.0);
+        let mut objects_hit = [0; 3];
+        for i in 0..4096 {
+            let (x, y) = ((i % 64) as f32 / 32.0 - 1.0, (i / 64) as f32 / 32.0 - 1.0);
+            let d = Vec3::new(x, y - 0.4, -1.0).normalize();
+            for o in [eye, elsewhere] {
+                let ray = Ray::new(o, d);
+                let (a, b) = (world.intersect(&ray), world.intersect_from(&ray, &shared));
+                assert_eq!(a, b, "ray {i} from {o}");
+                if let Some(h) = a {
+                    objects_hit[h.object as usize] += 1;
+                }
+            }
+        }
+        assert!(objects_hit.iter().all(|&n| n > 100), "{objects_hit:?}");
+    }
+}

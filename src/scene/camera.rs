@@ -271,6 +271,30 @@ mod tests {
     }
 
     #[test]
+    fn power_of_two_sizes_give_the_bits_of_the_division() {
+        // x/W as x·(1/W) where 1/W is exact: the formula with divisions is the oracle
+        for (w, h) in [(256, 128), (200, 100), (64, 48)] {
+            let c = Camera::look_at(
+                DVec3::new(0.3, 2.5, 5.0),
+                DVec3::new(0.0, 0.2, 0.0),
+                DVec3::Y,
+                Projection::Perspective { fov_deg: 35.0, axis: FovAxis::X },
+                w,
+                h,
+            )
+            .unwrap();
+            let (hx, hy) = c.half_extent();
+            for i in 0..1000 {
+                let (fx, fy) = (i as f64 * 0.2571 % w as f64, i as f64 * 0.1913 % h as f64);
+                let sx = 2.0 * fx / w as f64 - 1.0;
+                let sy = 1.0 - 2.0 * fy / h as f64;
+                let d = (c.forward + c.right * (sx * hx) + c.up * (sy * hy)).normalize();
+                assert_eq!(c.ray(fx, fy), (c.position, d), "{w}x{h} at ({fx}, {fy})");
+            }
+        }
+    }
+
+    #[test]
     fn project_inverts_ray() {
         for p in [
             Projection::Perspective { fov_deg: 50.0, axis: FovAxis::Y },
