@@ -279,6 +279,7 @@ impl<'a> Context<'a> {
 
     /// The camera ray of sample `s` of pixel (px, py) (whose pattern is `pat`) and its film
     /// position.
+    #[inline(always)]
     pub(super) fn camera_ray(&self, pat: &PixelPattern, px: u32, py: u32, s: u32) -> ((f64, f64), Ray, u64) {
         let key = self.pixel_key(px, py);
         let (jx, jy) = pat.position(s);
@@ -289,6 +290,7 @@ impl<'a> Context<'a> {
 
     /// The camera hit with normals on the viewer's side; `Err(())` for a covered but unseen
     /// (back-facing, one-sided) surface.
+    #[inline(always)]
     pub(super) fn visible_hit(&self, ray: &Ray) -> Option<Result<(Hit, Vec3), ()>> {
         let mut hit = self.world.intersect_from(ray, &self.camera_origin)?;
         let mat = &self.scene.materials[self.scene.objects[hit.object as usize].material];

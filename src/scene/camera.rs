@@ -223,10 +223,17 @@ fn exact_recip(n: u32) -> f64 {
     if n.is_power_of_two() { 1.0 / n as f64 } else { 0.0 }
 }
 
-/// `x / d`, as `x · inv` when `inv` is `d`'s exact reciprocal (non-zero).
+/// `x / d`, as `x · inv` when `inv` is `d`'s exact reciprocal (non-zero). The division is
+/// out of line so that the compiler branches instead of computing both and selecting.
 #[inline]
 fn div_by(x: f64, d: f64, inv: f64) -> f64 {
-    if inv != 0.0 { x * inv } else { x / d }
+    if inv != 0.0 { x * inv } else { divide(x, d) }
+}
+
+#[cold]
+#[inline(never)]
+fn divide(x: f64, d: f64) -> f64 {
+    x / d
 }
 
 impl RayGenerator {
