@@ -94,15 +94,49 @@ impl AnalyticShape {
     /// Object-space ray (f64); `t` is the same in both spaces.
     #[inline]
     fn object_ray(&self, ray: &Ray) -> (DVec3, DVec3) {
-        let inv = self.to_world.inverse_matrix();
-        (inv.transform_point3(ray.o.as_dvec3()), inv.transform_vector3(ray.d.as_dvec3()))
+        (self.object_origin(ray.o), self.to_world.inverse_matrix().transform_vector3(ray.d.as_dvec3()))
+    }
+
+    /// A ray origin in object space (f64): the origin part of the object-space ray, which rays
+    /// sharing an origin (a pinhole camera's) can compute once.
+    #[inline]
+    pub fn object_origin(&self, o: Vec3) -> DVec3 {
+        self.to_world.inverse_matrix().transform_point3(o.as_dvec3())
     }
 
     /// The nearest `t` in `(ray.t_min, ray.t_max)` where the ray meets the surface.
     #[inline]
     pub fn intersect_t(&self, ray: &Ray) -> Option<f64> {
         let (o, d) = self.object_ray(ray);
-        let (t_min, t_max) = (ray.t_min as f64, ray.t_max as f64);
+        self.intersect_object(o, d, ray.t_min, ray.t_max)
+    }
+
+    /// [`Self::intersect_t`] of the object-space ray `o + t·d` over `(t_min, t_max)`.
+    #[inline]
+    pub fn intersect_object(&self, o: DVec3, d: DVec3, t_min: f32, t_max: f32) -> Option<f64> {
+        if self.surely_missed(o, d, t_min as f64) {
+            return None;
+        }
+        self.solve(o, d, t_min, t_max)
+    }
+
+    /// Whether [`Self::solve`] surely returns `None` for the object-space ray, decided without
+    /// its divisions and square roots (the same result for every ray, only sooner):
+    /// * sphere: [`sphere_surely_missed`];
+    /// * flat shapes: `o.z` and `d.z` of one sign put the plane behind the origin (the computed
+    ///   `t = −o.z/d.z` is ≤ 0), which `t_min ≥ 0` excludes.
+    #[inline]
+    fn surely_missed(&self, o: DVec3, d: DVec3, t_min: f64) -> bool {
+        match self.kind {
+            ShapeKind::Sphere => sphere_surely_missed(o, d.length_squared(), o.dot(d), t_min),
+            _ => t_min >= 0.0 && o.z * d.z > 0.0,
+        }
+    }
+
+    /// The nearest root in `(t_min, t_max)` of the object-space ray on the canonical surface.
+    #[inline]
+    fn solve(&self, o: DVec3, d: DVec3, t_min: f32, t_max: f32) -> Option<f64> {
+        let (t_min, t_max) = (t_min as f64, t_max as f64);
         let inside = |t: f64| t > t_min && t < t_max;
         match self.kind {
             ShapeKind::Sphere => {
@@ -157,6 +191,12 @@ impl AnalyticShape {
     /// when not needed); every other field has the bits of [`Self::hit`].
     pub fn hit_with(&self, ray: &Ray, t: f64, object: u32, needs: HitNeeds) -> Hit {
         let (o, d) = self.object_ray(ray);
+        self.hit_object(o, d, t, object, needs)
+    }
+
+    /// [`Self::hit_with`] of the object-space ray `o + t·d` (the one [`Self::intersect_object`]
+    /// solved): the same bits, without transforming the ray again.
+    pub fn hit_object(&self, o: DVec3, d: DVec3, t: f64, object: u32, needs: HitNeeds) -> Hit {
         let mut p = o + d * t;
         let (n, uv, dpdu) = match self.kind {
             ShapeKind::Sphere => {
@@ -231,6 +271,31 @@ impl AnalyticShape {
     }
 }
 
+/// Whether the unit-sphere quadratic of `o + t·d` (`a = |d|²`, `b = o·d`) surely has no root in
+/// `t > t_min`, decided without the division and square roots of its solution, so that
+/// [`AnalyticShape::intersect_object`] would return `None` for it anyway (the same result for
+/// every ray):
+/// * the plain discriminant `b² − a c` (`c = |o|² − 1`; the same value as the cancellation-free
+///   `a (1 − |l|)(1 + |l|)` in exact arithmetic) is below `−10⁻⁹ (b² + a (|o|² + 1))`. Both forms
+///   are within a few dozen f64 ulps of that scale of their exact value (`|l| ≤ |o|`; Haines
+///   et al., *Ray Tracing Gems* ch. 7), far inside the margin, so the solver's discriminant is
+///   negative too. `a ≥ 10⁻¹⁵⁰` keeps the products clear of underflow; an overflow makes the
+///   bound infinite and the test false;
+/// * the origin is outside (`c > 0`) and the ray points away (`b > 0`): both computed roots
+///   `q/a` and `c/q` then have `q < 0` and are ≤ 0, which `t_min ≥ 0` excludes.
+#[inline]
+fn sphere_surely_missed(o: DVec3, a: f64, b: f64, t_min: f64) -> bool {
+    if !(a >= 1e-150) {
+        return false;
+    }
+    let oo = o.length_squared();
+    let c = oo - 1.0;
+    if t_min >= 0.0 && c > 0.0 && b > 0.0 {
+        return true;
+    }
+    b * b - a * c < -1e-9 * (b * b + a * (oo + 1.0))
+}
+
 /// Rounding an f64 to f32: relative error at most 2⁻²⁴.
 const MACHINE_EPSILON_F64_TO_F32: f64 = 1.0 / 16_777_216.0;
 
@@ -248,6 +313,41 @@ mod tests {
 
     fn ray(o: [f32; 3], d: [f32; 3]) -> Ray {
         Ray::new(Vec3::from(o), Vec3::from(d))
+    }
+
+    /// A deterministic stream of floats in [−1, 1) for the ray sweeps below.
+    fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut k = seed;
+        move || {
+            k = k.wrapping_add(1);
+            2.0 * crate::render::sampler::uniform(seed, k, 0, 0) - 1.0
+        }
+    }
+
+    #[test]
+    fn sure_misses_are_misses_of_the_solver() {
+        // rays aimed near the silhouette (grazing, tangent within rounding), away from it and
+        // through it, from outside and inside, with t_min 0 and below 0: the early rejection
+        // must never change the solver's answer, and must fire on most clear misses
+        let mut u = unit_stream(7);
+        let (mut rejected, mut clear_misses) = (0, 0);
+        for kind in [ShapeKind::Sphere, ShapeKind::Rectangle, ShapeKind::Disk, ShapeKind::Plane] {
+            let s = AnalyticShape::transformed(kind, Transform::default());
+            for i in 0..20_000 {
+                let o = DVec3::new(u(), u(), u()) * [0.5, 3.0, 1e3][i % 3];
+                let target = DVec3::new(u(), u(), u()).normalize() * (1.0 + 1e-9 * u());
+                let d = if i % 5 == 0 { DVec3::new(u(), u(), u()) } else { target - o };
+                let t_min = if i % 7 == 0 { -1.0 } else { 0.0 };
+                let solved = s.solve(o, d, t_min, f32::INFINITY);
+                let early = s.surely_missed(o, d, t_min as f64);
+                assert!(!early || solved.is_none(), "{kind:?} o={o} d={d}: a hit rejected");
+                let got = s.intersect_object(o, d, t_min, f32::INFINITY);
+                assert_eq!(got.map(f64::to_bits), solved.map(f64::to_bits));
+                clear_misses += solved.is_none() as u32;
+                rejected += early as u32;
+            }
+        }
+        assert!(rejected * 3 > clear_misses, "{rejected} of {clear_misses} misses rejected early");
     }
 
     #[test]

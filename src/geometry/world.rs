@@ -6,7 +6,7 @@
 //! tested one by one (scenes have a handful); all mesh triangles share one BVH, built only when
 //! the scene has meshes. All queries take `&self`, allocate nothing and may run on many threads.
 
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 use super::bvh::{BvhHit, MeshBvh};
 use super::hit::{Hit, HitNeeds};
@@ -14,6 +14,14 @@ use super::mesh::{TriangleMesh, face_normal};
 use super::ray::Ray;
 use super::shape::AnalyticShape;
 use super::triangle::hit_point;
+
+/// A ray origin with its object-space image under each analytic shape of a [`World`]
+/// ([`World::shared_origin`]).
+#[derive(Clone, Debug, Default)]
+pub struct SharedOrigin {
+    o: Vec3,
+    objects: Vec<DVec3>,
+}
 
 /// One object of the scene.
 #[derive(Clone, Debug)]
@@ -131,30 +139,55 @@ impl World {
 
     /// The closest hit with `ray.t_min < t < ray.t_max`, or `None` (also for an invalid ray).
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.intersect_origins(ray, None)
+    }
+
+    /// The object-space image of the ray origin `o` under every analytic shape, for
+    /// [`World::intersect_from`]: a pinhole camera's rays share it.
+    pub fn shared_origin(&self, o: Vec3) -> SharedOrigin {
+        SharedOrigin { o, objects: self.analytic.iter().map(|(_, s)| s.object_origin(o)).collect() }
+    }
+
+    /// [`World::intersect`] (the same bits) of a ray that may start at `origin.o`: then the
+    /// shapes' object-space origins come from `origin` instead of being transformed again.
+    pub fn intersect_from(&self, ray: &Ray, origin: &SharedOrigin) -> Option<Hit> {
+        let shared = (ray.o == origin.o && origin.objects.len() == self.analytic.len())
+            .then_some(origin.objects.as_slice());
+        self.intersect_origins(ray, shared)
+    }
+
+    /// [`World::intersect`] with the analytic shapes' object-space origins given, if known.
+    fn intersect_origins(&self, ray: &Ray, origins: Option<&[DVec3]>) -> Option<Hit> {
         if !ray.is_valid() {
             return None;
         }
-        let mut best: Option<(f64, usize)> = None;
-        let mut r = *ray;
+        let mut best: Option<(f64, usize, DVec3, DVec3)> = None;
+        let mut t_max = ray.t_max;
+        let d32 = ray.d.as_dvec3();
         for (k, (_, s)) in self.analytic.iter().enumerate() {
-            if let Some(t) = s.intersect_t(&r)
-                && best.is_none_or(|(bt, _)| t < bt)
+            let o = match origins {
+                Some(os) => os[k],
+                None => s.object_origin(ray.o),
+            };
+            let d = s.to_world().inverse_matrix().transform_vector3(d32);
+            if let Some(t) = s.intersect_object(o, d, ray.t_min, t_max)
+                && best.is_none_or(|(bt, ..)| t < bt)
             {
-                best = Some((t, k));
+                best = Some((t, k, o, d));
                 // Keep the f64 root exact for the final hit; shrink the range conservatively.
-                r.t_max = (t as f32).next_up().min(r.t_max);
+                t_max = (t as f32).next_up().min(t_max);
             }
         }
         if let Some(bvh) = &self.bvh
-            && let Some(bh) = bvh.intersect(ray, r.t_max)
-            && best.is_none_or(|(bt, _)| (bh.hit.t as f64) < bt)
+            && let Some(bh) = bvh.intersect(ray, t_max)
+            && best.is_none_or(|(bt, ..)| (bh.hit.t as f64) < bt)
             && let Some(Shape::Mesh(m)) = self.shapes.get(bh.slot.object as usize)
         {
             return Some(mesh_hit(m, &bh));
         }
-        let (t, k) = best?;
+        let (t, k, o, d) = best?;
         let (obj, s) = &self.analytic[k];
-        Some(s.hit_with(ray, t, *obj, self.needs))
+        Some(s.hit_object(o, d, t, *obj, self.needs))
     }
 
     /// True when anything blocks `ray` for `t_min < t < t_max`.
@@ -207,4 +240,36 @@ fn mesh_hit(m: &TriangleMesh, bh: &BvhHit) -> Hit {
     };
     let (object, primitive) = (bh.slot.object, bh.slot.primitive);
     Hit { t: th.t, p, p_error, ng, ns, uv, dpdu, object, primitive, bary: Vec3::from(b) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intersect_from_a_shared_origin_has_the_bits_of_intersect() {
+        let shapes: Vec<Shape> = vec![
+            AnalyticShape::sphere(Vec3::new(-1.2, 0.0, 0.0), 1.0).unwrap().into(),
+            AnalyticShape::sphere(Vec3::new(1.1, 0.3, -0.5), 0.7).unwrap().into(),
+            AnalyticShape::plane(Vec3::new(0.0, -1.0, 0.0), Vec3::Y).unwrap().into(),
+        ];
+        let world = World::new(shapes);
+        let eye = Vec3::new(0.1, 2.5, 6.0);
+        let shared = world.shared_origin(eye);
+        let elsewhere = Vec3::new(-3.0, 1.0, 4.0);
+        let mut objects_hit = [0; 3];
+        for i in 0..4096 {
+            let (x, y) = ((i % 64) as f32 / 32.0 - 1.0, (i / 64) as f32 / 32.0 - 1.0);
+            let d = Vec3::new(x, y - 0.4, -1.0).normalize();
+            for o in [eye, elsewhere] {
+                let ray = Ray::new(o, d);
+                let (a, b) = (world.intersect(&ray), world.intersect_from(&ray, &shared));
+                assert_eq!(a, b, "ray {i} from {o}");
+                if let Some(h) = a {
+                    objects_hit[h.object as usize] += 1;
+                }
+            }
+        }
+        assert!(objects_hit.iter().all(|&n| n > 100), "{objects_hit:?}");
+    }
 }

@@ -16,7 +16,7 @@ use crate::scene::Scene;
 /// Whether the surface of any area or mesh light in `lights` (indices into `scene.lights`) lies
 /// on the shadow ray `ray` within its range.
 pub fn emitters_block(scene: &Scene, lights: &[usize], ray: &Ray) -> bool {
-    if !ray.is_valid() {
+    if lights.is_empty() || !ray.is_valid() {
         return false;
     }
     lights.iter().any(|&li| scene.lights[li].surface_blocks(ray))

@@ -178,6 +178,7 @@ impl Camera {
             hy,
             width: self.width as f64,
             height: self.height as f64,
+            inv_size: [exact_recip(self.width), exact_recip(self.height)],
             perspective: matches!(self.projection, Projection::Perspective { .. }),
         }
     }
@@ -211,7 +212,28 @@ pub struct RayGenerator {
     hy: f64,
     width: f64,
     height: f64,
+    /// `1/width`, `1/height` where exact (a power of two), else 0: then `x / width` is
+    /// `x · (1/width)`, the same correctly rounded quotient, without a division.
+    inv_size: [f64; 2],
     perspective: bool,
+}
+
+/// `1/n` when it is exact in f64 (n a power of two), else 0.
+fn exact_recip(n: u32) -> f64 {
+    if n.is_power_of_two() { 1.0 / n as f64 } else { 0.0 }
+}
+
+/// `x / d`, as `x · inv` when `inv` is `d`'s exact reciprocal (non-zero). The division is
+/// out of line so that the compiler branches instead of computing both and selecting.
+#[inline]
+fn div_by(x: f64, d: f64, inv: f64) -> f64 {
+    if inv != 0.0 { x * inv } else { divide(x, d) }
+}
+
+#[cold]
+#[inline(never)]
+fn divide(x: f64, d: f64) -> f64 {
+    x / d
 }
 
 impl RayGenerator {
@@ -219,8 +241,8 @@ impl RayGenerator {
     /// Image plane coordinates `sx = 2fx/W − 1`, `sy = 1 − 2fy/H` scaled by the half extents.
     #[inline]
     pub fn ray(&self, fx: f64, fy: f64) -> (DVec3, DVec3) {
-        let sx = 2.0 * fx / self.width - 1.0;
-        let sy = 1.0 - 2.0 * fy / self.height;
+        let sx = div_by(2.0 * fx, self.width, self.inv_size[0]) - 1.0;
+        let sy = 1.0 - div_by(2.0 * fy, self.height, self.inv_size[1]);
         if self.perspective {
             let d = self.forward + self.right * (sx * self.hx) + self.up * (sy * self.hy);
             (self.position, d.normalize())
@@ -253,6 +275,30 @@ mod tests {
         // the left edge is at half the fov along x
         let (_, d) = c.ray(0.0, 50.0);
         assert!((d.x.atan2(-d.z).to_degrees() + 20.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn power_of_two_sizes_give_the_bits_of_the_division() {
+        // x/W as x·(1/W) where 1/W is exact: the formula with divisions is the oracle
+        for (w, h) in [(256, 128), (200, 100), (64, 48)] {
+            let c = Camera::look_at(
+                DVec3::new(0.3, 2.5, 5.0),
+                DVec3::new(0.0, 0.2, 0.0),
+                DVec3::Y,
+                Projection::Perspective { fov_deg: 35.0, axis: FovAxis::X },
+                w,
+                h,
+            )
+            .unwrap();
+            let (hx, hy) = c.half_extent();
+            for i in 0..1000 {
+                let (fx, fy) = (i as f64 * 0.2571 % w as f64, i as f64 * 0.1913 % h as f64);
+                let sx = 2.0 * fx / w as f64 - 1.0;
+                let sy = 1.0 - 2.0 * fy / h as f64;
+                let d = (c.forward + c.right * (sx * hx) + c.up * (sy * hy)).normalize();
+                assert_eq!(c.ray(fx, fy), (c.position, d), "{w}x{h} at ({fx}, {fy})");
+            }
+        }
     }
 
     #[test]
