@@ -12,7 +12,9 @@
 //!    A bounded B (c_B, r_B) can block only if dist(c_B, [c_A, L]) ≤ r_A + r_B. An infinite
 //!    plane B can block only if the capsule reaches it or crosses to its other side. An
 //!    unbounded A (an infinite plane) can be blocked by any B that is not strictly on the far
-//!    side of A's plane from the light.
+//!    side of A's plane from the light. A flat bounded shape (rectangle, disk) is both: inside
+//!    its bounding sphere and in its plane, so B blocks only if both tests say it may (a ball
+//!    above a floor rectangle is not shadowed by the floor, as by an infinite floor plane).
 //!
 //! Every test errs toward tracing: a pair is skipped only when the geometry proves no hit.
 //!
@@ -42,8 +44,28 @@ pub enum Bounds {
         /// Unit normal.
         n: DVec3,
     },
+    /// A flat bounded shape (rectangle, disk): inside the sphere (`c`, `r`) and in the plane
+    /// through `p` with unit normal `n`.
+    Flat {
+        /// Centre of the bounding sphere.
+        c: DVec3,
+        /// Its radius.
+        r: f64,
+        /// A point of the plane.
+        p: DVec3,
+        /// The plane's unit normal.
+        n: DVec3,
+    },
     /// Unknown extent (always may block, may be blocked).
     Unbounded,
+}
+
+/// The bounds of a flat shape whose object-space points `pts` lie in z = 0, under `m`.
+fn flat(m: &DMat4, pts: &[DVec3]) -> Bounds {
+    let Bounds::Sphere { c, r } = transformed_points(m, pts) else { return Bounds::Unbounded };
+    let p = m.transform_point3(DVec3::ZERO);
+    let n = m.inverse().transpose().transform_vector3(DVec3::Z).normalize();
+    if n.is_finite() { Bounds::Flat { c, r, p, n } } else { Bounds::Sphere { c, r } }
 }
 
 fn transformed_points(m: &DMat4, pts: &[DVec3]) -> Bounds {
@@ -74,8 +96,8 @@ pub fn object_bounds(scene: &Scene, i: usize) -> (Bounds, bool) {
             let n = m.inverse().transpose().transform_vector3(*normal).normalize();
             (Bounds::Plane { p, n }, false)
         }
-        ShapeDesc::Rectangle => (transformed_points(m, &RECTANGLE_CORNERS), false),
-        ShapeDesc::Disk => (transformed_points(m, &disk_polygon(64)), false),
+        ShapeDesc::Rectangle => (flat(m, &RECTANGLE_CORNERS), false),
+        ShapeDesc::Disk => (flat(m, &disk_polygon(64)), false),
         ShapeDesc::Cube => (transformed_points(m, &CUBE_CORNERS), o.flip_normals),
         ShapeDesc::MeshFile { .. } => (Bounds::Unbounded, true),
     }
@@ -116,6 +138,13 @@ fn may_block(b: Bounds, a: Bounds, light: ShadowSource) -> bool {
     };
     match (b, a) {
         (Bounds::Unbounded, _) | (_, Bounds::Unbounded) => true,
+        // both are necessary for a hit: B inside its ball, and B in its plane (and so for A)
+        (Bounds::Flat { c, r, p, n }, a) => {
+            may_block(Bounds::Sphere { c, r }, a, light) && may_block(Bounds::Plane { p, n }, a, light)
+        }
+        (b, Bounds::Flat { c, r, p, n }) => {
+            may_block(b, Bounds::Sphere { c, r }, light) && may_block(b, Bounds::Plane { p, n }, light)
+        }
         (Bounds::Sphere { c: cb, r: rb }, Bounds::Sphere { c: ca, r: ra }) => {
             dist_to_segment(cb, ca, target, dir) <= ra + rb
         }
@@ -197,5 +226,27 @@ mod tests {
         // for a floor A, a sphere above it can block; one below it cannot
         assert!(may_block(Bounds::Sphere { c: DVec3::new(0.0, 1.0, 0.0), r: 0.5 }, floor, light));
         assert!(!may_block(Bounds::Sphere { c: DVec3::new(0.0, -5.0, 0.0), r: 0.5 }, floor, light));
+    }
+
+    #[test]
+    fn a_flat_shape_blocks_only_where_its_ball_and_its_plane_both_may() {
+        // a 12 × 12 floor rectangle at y = −1 under a unit ball (its ball holds the ball)
+        let m = DMat4::from_translation(DVec3::new(0.0, -1.0, 0.0))
+            * DMat4::from_rotation_x(-std::f64::consts::FRAC_PI_2)
+            * DMat4::from_scale(DVec3::splat(12.0));
+        let floor = flat(&m, &RECTANGLE_CORNERS);
+        let Bounds::Flat { n, r, .. } = floor else { panic!("{floor:?}") };
+        assert!((n - DVec3::Y).length() < 1e-12 && r > 12.0, "{floor:?}");
+        let ball = Bounds::Sphere { c: DVec3::ZERO, r: 1.0 };
+        let above = ShadowSource::Point(DVec3::new(3.0, 8.0, 2.0));
+        // its ball alone would say it may block the ball's shadow rays; its plane says not
+        assert!(may_block(Bounds::Sphere { c: DVec3::ZERO, r: 17.0 }, ball, above));
+        assert!(!may_block(floor, ball, above));
+        // the ball still shadows the floor, and a light under the floor is blocked by it
+        assert!(may_block(ball, floor, above));
+        assert!(may_block(floor, ball, ShadowSource::Point(DVec3::new(0.0, -6.0, 0.0))));
+        // a small rectangle far to the side, even between the plane's sides, cannot block
+        let side = flat(&(DMat4::from_translation(DVec3::new(40.0, 4.0, 0.0))), &RECTANGLE_CORNERS);
+        assert!(!may_block(side, ball, above));
     }
 }
