@@ -264,12 +264,6 @@ impl RgbPlan {
         plan
     }
 
-    /// What the mode is, in one line (stats `spectral_mode`): [`crate::scene::SpectralMode::describe`] of
-    /// `rgb` or `rgb:point`.
-    pub fn describe_mode(point: bool) -> String {
-        crate::scene::SpectralMode::Rgb { point_samples: point }.describe()
-    }
-
     fn note(&mut self, what: String, r: &Reduced) {
         self.reductions += 1;
         self.reduction_evaluations += if self.point { 3 } else { MITSUBA_STEPS as u64 };

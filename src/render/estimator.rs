@@ -259,7 +259,6 @@ impl Estimator {
                     bytes: r.reductions * 24,
                     per_wavelength_evaluations: r.reduction_evaluations,
                 };
-                stats.spectral_mode = crate::plan::rgb::RgbPlan::describe_mode(r.point).to_string();
                 if !r.point && !stats.tables_loaded.iter().any(|t| t == "D65") {
                     stats.tables_loaded.push("D65".to_string());
                 }

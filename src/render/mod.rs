@@ -153,7 +153,7 @@ pub fn render_with_bins(
         width: w,
         height: h,
         spp: scene.settings.spp,
-        spectral_mode: scene.settings.spectral.to_string(),
+        spectral_mode: scene.settings.spectral.describe(),
         tables_loaded: scene.tables_loaded.clone(),
         ..Default::default()
     };
