@@ -26,6 +26,7 @@
 
 mod bvh;
 pub mod canonical;
+pub mod divisor;
 mod frame;
 mod hit;
 mod interp;

@@ -9,6 +9,8 @@
 //! * the hero wavelength is stratified across a pixel's samples by
 //!   [`crate::spectrum::sampling::stratified_u`] (one CDF-space point per cell of 1/(N·spp)).
 
+use crate::geometry::divisor::ExactDivisor;
+
 /// Dimensions of the per-sample random stream.
 pub mod dim {
     /// The pixel position (2D).
@@ -115,26 +117,6 @@ fn permute_masked(mut i: u32, len: Len, p: u32) -> u32 {
     len.reduce(i.wrapping_add(p))
 }
 
-/// `x / d` for a small positive integer `d`, as `x · (1/d)` when 1/d is exact (d a power of
-/// two: then both are the correctly rounded x/d, the same bits) and as a division otherwise.
-#[derive(Clone, Copy, Debug)]
-struct Divisor {
-    d: f64,
-    /// `1/d` when it is exact, else 0.
-    inv: f64,
-}
-
-impl Divisor {
-    fn new(d: u32) -> Divisor {
-        Divisor { d: d as f64, inv: if d.is_power_of_two() { 1.0 / d as f64 } else { 0.0 } }
-    }
-
-    #[inline]
-    fn div(&self, x: f64) -> f64 {
-        if self.inv != 0.0 { x * self.inv } else { x / self.d }
-    }
-}
-
 /// Position of sample `s` of `n` inside its pixel, in [0, 1)²; (0.5, 0.5) when n = 1.
 pub fn pixel_position(seed: u64, pixel: u64, s: u32, n: u32) -> (f64, f64) {
     PixelPattern::new(seed, pixel, n, dim::PIXEL).position(s)
@@ -163,8 +145,8 @@ pub struct PixelPattern {
     m_shift: u32,
     /// `p·0x51633e2d`, `p·0xa511e9b3`, `p·0x63d83595`: the keys of the three permutations.
     keys: [u32; 3],
-    m_div: Divisor,
-    k_div: Divisor,
+    m_div: ExactDivisor,
+    k_div: ExactDivisor,
     dimension: u32,
     /// `splitmix64(splitmix64(seed ^ C) ^ pixel)`: the first two rounds of [`hash`].
     key: u64,
@@ -187,8 +169,8 @@ impl PixelPattern {
             k: Len::new(k),
             m_shift: if m.is_power_of_two() { m.trailing_zeros() } else { u32::MAX },
             keys: [p.wrapping_mul(0x51633e2d), p.wrapping_mul(0xa511e9b3), p.wrapping_mul(0x63d83595)],
-            m_div: Divisor::new(m),
-            k_div: Divisor::new(k),
+            m_div: ExactDivisor::new(m),
+            k_div: ExactDivisor::new(k),
             dimension,
             key,
         }

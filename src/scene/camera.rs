@@ -7,6 +7,7 @@
 use glam::DVec3;
 
 use crate::error::InputError;
+use crate::geometry::divisor::ExactDivisor;
 
 /// Which image extent `fov` spans (Mitsuba's `fov_axis`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -176,9 +177,7 @@ impl Camera {
             right: self.right,
             hx,
             hy,
-            width: self.width as f64,
-            height: self.height as f64,
-            inv_size: [exact_recip(self.width), exact_recip(self.height)],
+            size: [ExactDivisor::new(self.width), ExactDivisor::new(self.height)],
             perspective: matches!(self.projection, Projection::Perspective { .. }),
         }
     }
@@ -210,30 +209,9 @@ pub struct RayGenerator {
     right: DVec3,
     hx: f64,
     hy: f64,
-    width: f64,
-    height: f64,
-    /// `1/width`, `1/height` where exact (a power of two), else 0: then `x / width` is
-    /// `x · (1/width)`, the same correctly rounded quotient, without a division.
-    inv_size: [f64; 2],
+    /// Width and height as divisors (`x / width` without a division for a power of two).
+    size: [ExactDivisor; 2],
     perspective: bool,
-}
-
-/// `1/n` when it is exact in f64 (n a power of two), else 0.
-fn exact_recip(n: u32) -> f64 {
-    if n.is_power_of_two() { 1.0 / n as f64 } else { 0.0 }
-}
-
-/// `x / d`, as `x · inv` when `inv` is `d`'s exact reciprocal (non-zero). The division is
-/// out of line so that the compiler branches instead of computing both and selecting.
-#[inline]
-fn div_by(x: f64, d: f64, inv: f64) -> f64 {
-    if inv != 0.0 { x * inv } else { divide(x, d) }
-}
-
-#[cold]
-#[inline(never)]
-fn divide(x: f64, d: f64) -> f64 {
-    x / d
 }
 
 impl RayGenerator {
@@ -241,8 +219,8 @@ impl RayGenerator {
     /// Image plane coordinates `sx = 2fx/W − 1`, `sy = 1 − 2fy/H` scaled by the half extents.
     #[inline]
     pub fn ray(&self, fx: f64, fy: f64) -> (DVec3, DVec3) {
-        let sx = div_by(2.0 * fx, self.width, self.inv_size[0]) - 1.0;
-        let sy = 1.0 - div_by(2.0 * fy, self.height, self.inv_size[1]);
+        let sx = self.size[0].div(2.0 * fx) - 1.0;
+        let sy = 1.0 - self.size[1].div(2.0 * fy);
         if self.perspective {
             let d = self.forward + self.right * (sx * self.hx) + self.up * (sy * self.hy);
             (self.position, d.normalize())
