@@ -496,7 +496,7 @@ pub struct ConductorFresnel {
     ior: Arc<ComplexIor>,
     table: Option<NkTable>,
     /// The f64 spectra's (n, k) at every 1 nm wavelength, for `eval_1nm`.
-    nk_1nm: Arc<[(f64, f64)]>,
+    nk_1nm: Arc<batch::Nk1nm>,
 }
 
 impl ConductorFresnel {
@@ -509,7 +509,7 @@ impl ConductorFresnel {
                 (ior.n.eval(l), ior.k.eval(l))
             })
             .collect();
-        ConductorFresnel { ior, table, nk_1nm }
+        ConductorFresnel { ior, table, nk_1nm: Arc::new(batch::Nk1nm::new(nk_1nm)) }
     }
 
     /// The conductor's complex index η(λ) = n + ik.
@@ -549,9 +549,7 @@ impl ScalarSpectral for ConductorFresnel {
     }
 
     fn eval_1nm(&self, x: f64, out: &mut [f64]) {
-        for (o, &(n, k)) in out.iter_mut().zip(self.nk_1nm.iter()) {
-            *o = conductor_f64(x, n, k);
-        }
+        self.nk_1nm.eval(x, out);
     }
 
     fn eval_lanes(&self, x: f32, lambda: &[f32], out: &mut [f32]) {
@@ -565,5 +563,6 @@ impl ScalarSpectral for ConductorFresnel {
     }
 }
 
+mod batch;
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,216 @@
+//! The f64 conductor reference at every 1 nm wavelength for one cosθ: the table precompute of
+//! the `auto` mode (`plan::table`, `plan::env_basis`) evaluates it once per node, 471 values.
+//!
+//! It is [`conductor_f64`] at each wavelength, bit for bit, rearranged so that the wavelengths
+//! fill SIMD lanes:
+//! * what depends on (n, k) alone is formed once per material (the power-of-two scale 1/s, the
+//!   scaled n', k', the vacuum wavelengths n = ±1, k = 0 where R = 0);
+//! * the loop body is the same `t1_f64` and `reflectances` as the scalar reference, whose
+//!   selects compile to lane blends; √(t1² + p²) is the plain root in every lane, and a call
+//!   where any lane lies outside the range where the plain root is exact (see
+//!   `sum_of_squares_root`) is computed again wavelength by wavelength with the scalar reference;
+//! * on x86-64 the loop is compiled twice, for the SSE2 baseline and for AVX2 (4 f64 lanes), and
+//!   the AVX2 copy runs where the CPU has it (`is_x86_feature_detected!`). Neither uses FMA:
+//!   every operation is the correctly rounded IEEE one of the scalar code, in the same order, so
+//!   both copies give the scalar reference's bits (tests below).
+
+use super::{clamp_cos, conductor_f64, reflectances, t1_f64};
+
+/// Per-wavelength inputs of [`Nk1nm::eval`], formed once per material.
+#[derive(Clone, Debug)]
+pub(super) struct Nk1nm {
+    /// The unscaled (n, k) (for the scalar fallback).
+    nk: Vec<(f64, f64)>,
+    /// n' = n/s.
+    n: Vec<f64>,
+    /// k' = k/s.
+    k: Vec<f64>,
+    /// 1/s: 1, or a power of two below 2⁻²⁵⁶ for |η| > 2²⁵⁶.
+    inv_s: Vec<f64>,
+    /// Wavelengths of vacuum (n = ±1, k = 0), where R = 0 at every angle.
+    vacuum: Vec<usize>,
+}
+
+/// Where `sum_of_squares_root` takes the plain root (`2⁻⁵⁰⁰ < max(|x|, |y|) < 2⁵⁰⁰`).
+const LO: f64 = 3.054_936_363_499_605e-151;
+const HI: f64 = 3.273_390_607_896_142e150;
+
+impl Nk1nm {
+    /// The inputs for the (n, k) pairs `nk`, one per wavelength.
+    pub(super) fn new(nk: Vec<(f64, f64)>) -> Nk1nm {
+        let inv_s: Vec<f64> = nk
+            .iter()
+            .map(|&(n, k)| inv_scale!(n.abs().max(k.abs()), f64, 1.157_920_892_373_162e77))
+            .collect();
+        Nk1nm {
+            n: nk.iter().zip(&inv_s).map(|(&(n, _), &s)| n * s).collect(),
+            k: nk.iter().zip(&inv_s).map(|(&(_, k), &s)| k * s).collect(),
+            vacuum: (0..nk.len()).filter(|&i| nk[i].1 == 0.0 && nk[i].0.abs() == 1.0).collect(),
+            inv_s,
+            nk,
+        }
+    }
+
+    /// The (n, k) pairs, one per wavelength.
+    #[cfg(test)]
+    pub(super) fn pairs(&self) -> &[(f64, f64)] {
+        &self.nk
+    }
+
+    /// `out[i] = conductor_f64(cos_theta, n_i, k_i)` for every wavelength (`out` as long as the
+    /// pairs).
+    pub(super) fn eval(&self, cos_theta: f64, out: &mut [f64]) {
+        assert_eq!(out.len(), self.nk.len(), "one output per wavelength");
+        let c = clamp_cos(cos_theta);
+        let outside = self.fill_best(c, out);
+        if outside > 0 {
+            for (o, &(n, k)) in out.iter_mut().zip(&self.nk) {
+                *o = conductor_f64(cos_theta, n, k);
+            }
+            return;
+        }
+        for &i in &self.vacuum {
+            out[i] = 0.0;
+        }
+    }
+
+    /// [`fill`] with the widest instructions this CPU has.
+    fn fill_best(&self, c: f64, out: &mut [f64]) -> u32 {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked above), all `fill_avx2` requires.
+            return unsafe { self.fill_avx2(c, out) };
+        }
+        fill(c, &self.n, &self.k, &self.inv_s, out)
+    }
+
+    /// [`fill`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fill_avx2(&self, c: f64, out: &mut [f64]) -> u32 {
+        fill(c, &self.n, &self.k, &self.inv_s, out)
+    }
+
+    /// The SSE2 copy, for the tests (the dispatch picks AVX2 where it can).
+    #[cfg(test)]
+    fn fill_baseline(&self, c: f64, out: &mut [f64]) -> u32 {
+        fill(c, &self.n, &self.k, &self.inv_s, out)
+    }
+}
+
+/// The scalar reference's arithmetic after its scaling, at every wavelength, with the plain
+/// √(t1² + p²); returns how many wavelengths lie outside the range where that root is the
+/// reference's.
+#[inline(always)]
+fn fill(c: f64, n: &[f64], k: &[f64], inv_s: &[f64], out: &mut [f64]) -> u32 {
+    let len = out.len();
+    let (n, k, inv_s) = (&n[..len], &k[..len], &inv_s[..len]);
+    let mut outside = 0u32;
+    for i in 0..len {
+        let (n, k, s) = (n[i], k[i], inv_s[i]);
+        let t1 = t1_f64(n, k, c, s);
+        let p = 2.0 * (n * k).abs();
+        let m = t1.abs().max(p.abs());
+        outside += u32::from(!(m > LO && m < HI));
+        let h = (t1 * t1 + p * p).sqrt();
+        let (rs, rp) = reflectances(c, c * s, s, t1, h, p);
+        out[i] = 0.5 * (rs + rp);
+    }
+    outside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// (n, k) over the regimes of the reference: metals, dielectrics with and without total
+    /// reflection, vacuum, huge |η| (scaled) and tiny values (outside the plain root's range).
+    fn pairs(seed: u64, len: usize) -> Vec<(f64, f64)> {
+        let mut x = seed;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..len)
+            .map(|i| match i % 9 {
+                0 => (0.05 + 3.0 * next(), 10.0 * next()),
+                1 => (0.2 + 2.0 * next(), 0.0),
+                2 => (1.0, 0.0),
+                3 => (-1.0, 0.0),
+                4 => (10f64.powf(300.0 * next()), 10f64.powf(300.0 * next())),
+                5 => (1.0 + 1e-9 * next(), 1e-12 * next()),
+                6 => (0.99 + 0.02 * next(), 1e-3 * next()),
+                7 => (next(), 40.0 * next()),
+                _ if i % 2 == 0 => (1.5, 1e-200),
+                _ => (1e-160 * next(), 1e-160),
+            })
+            .collect()
+    }
+
+    fn cosines() -> Vec<f64> {
+        let mut c: Vec<f64> = (0..=64).map(|i| i as f64 / 64.0).collect();
+        c.extend([1e-300, 1e-12, 0.999_999_999, -0.5, 1.5, f64::NAN, 0.0f64.next_up()]);
+        c
+    }
+
+    #[test]
+    fn every_wavelength_has_the_scalar_references_bits() {
+        // the 1 nm length and a length that is no multiple of any lane count
+        for (seed, len) in [(1, 471), (2, 471), (3, 37)] {
+            let nk = pairs(seed, len);
+            let t = Nk1nm::new(nk.clone());
+            let mut out = vec![0.0; len];
+            for c in cosines() {
+                t.eval(c, &mut out);
+                for (i, (&o, &(n, k))) in out.iter().zip(&nk).enumerate() {
+                    let want = conductor_f64(c, n, k);
+                    assert_eq!(o.to_bits(), want.to_bits(), "c {c}, n {n}, k {k} (lane {i}): {o} vs {want}");
+                }
+            }
+        }
+    }
+
+    /// Metals alone never leave the plain root's range, so the SIMD copies answer alone; each
+    /// copy the dispatch may pick has the reference's bits.
+    #[test]
+    fn each_compiled_copy_has_the_reference_bits_on_metals() {
+        let nk: Vec<(f64, f64)> =
+            pairs(7, 471).into_iter().enumerate().filter(|(i, _)| i % 9 == 0).map(|p| p.1).collect();
+        let t = Nk1nm::new(nk.clone());
+        let mut out = vec![0.0; nk.len()];
+        for c in cosines() {
+            let cc = clamp_cos(c);
+            let mut copies: Vec<(&str, u32, Vec<f64>)> = Vec::new();
+            copies.push(("baseline", t.fill_baseline(cc, &mut out), out.clone()));
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                copies.push(("avx2", unsafe { t.fill_avx2(cc, &mut out) }, out.clone()));
+            }
+            for (name, outside, got) in copies {
+                assert_eq!(outside, 0, "{name}: metals stay in range");
+                for (&o, &(n, k)) in got.iter().zip(t.pairs()) {
+                    assert_eq!(o.to_bits(), conductor_f64(c, n, k).to_bits(), "{name}: c {c}, n {n}, k {k}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn out_of_range_and_vacuum_lanes_are_the_references() {
+        let nk = vec![(1.0, 0.0), (1.5, 1e-200), (0.3, 3.0), (-1.0, 0.0)];
+        let t = Nk1nm::new(nk.clone());
+        let mut out = vec![9.0; 4];
+        t.eval(0.5, &mut out);
+        assert_eq!(out[0], 0.0);
+        assert_eq!(out[3], 0.0);
+        assert_eq!(t.fill_baseline(0.5, &mut out.clone()), 0, "1e-200 · 1.5 · 2 is still in range");
+        let tiny = Nk1nm::new(vec![(1e-160, 1e-160), (0.3, 3.0)]);
+        let mut o2 = vec![0.0; 2];
+        assert_eq!(tiny.fill_baseline(1.0, &mut o2.clone()), 1, "t1 and p below 2^-500 at normal incidence");
+        tiny.eval(1.0, &mut o2);
+        assert_eq!(o2[0].to_bits(), conductor_f64(1.0, 1e-160, 1e-160).to_bits());
+        assert_eq!(o2[1].to_bits(), conductor_f64(1.0, 0.3, 3.0).to_bits());
+    }
+}
