@@ -248,13 +248,20 @@ impl MeshBvh {
         let mut best: Option<(usize, TriangleHit)> = None;
         let mut state = self.cw.new_traversal(Vec3A::from(ray.d));
         let mut node;
-        obvhs::traverse!(self.cw, node, state, node_hits(node, &nr, t_max, state.oct_inv4), {
-            let id = state.primitive_id as usize;
-            if let Some(h) = triangle::intersect_soa(&wr, &self.tris[id], ray.t_min, t_max) {
-                t_max = h.t;
-                best = Some((id, h));
+        obvhs::traverse!(
+            self.cw,
+            node,
+            state,
+            self.prefetched(node, node_hits(node, &nr, t_max, state.oct_inv4)),
+            {
+                let id = state.primitive_id as usize;
+                if let Some(h) = triangle::intersect_soa(&wr, &self.tris[id], ray.t_min, t_max) {
+                    t_max = h.t;
+                    best = Some((id, h));
+                    prefetch(&self.slots[id..], 1);
+                }
             }
-        });
+        );
         best.map(|(id, hit)| BvhHit { slot: self.slots[id], positions: self.tris[id].vertices(), hit })
     }
 
@@ -271,16 +278,72 @@ impl MeshBvh {
         let mut node;
         // (a plain `break` would only leave the macro's inner loop over a leaf's triangles)
         'search: {
-            obvhs::traverse!(self.cw, node, state, node_hits(node, &nr, ray.t_max, state.oct_inv4), {
-                let tri = &self.tris[state.primitive_id as usize];
-                if triangle::intersect_soa(&wr, tri, ray.t_min, ray.t_max).is_some() {
-                    hit = true;
-                    break 'search;
+            obvhs::traverse!(
+                self.cw,
+                node,
+                state,
+                self.prefetched(node, node_hits(node, &nr, ray.t_max, state.oct_inv4)),
+                {
+                    let tri = &self.tris[state.primitive_id as usize];
+                    if triangle::intersect_soa(&wr, tri, ray.t_min, ray.t_max).is_some() {
+                        hit = true;
+                        break 'search;
+                    }
                 }
-            });
+            );
         }
         hit
     }
+}
+
+impl MeshBvh {
+    /// Starts loading what the traversal reads next after `node` hit the children in
+    /// `hit_mask` (obvhs's mask: bits 24–31 internal children, bits 0–23 leaf triangles from
+    /// `primitive_base_idx`): the node's internal children (stored together) and the hit
+    /// triangles. On a mesh larger than the cache these loads are most of a ray's time, and
+    /// they overlap with the node and triangle tests instead of stalling them. A prefetch reads
+    /// nothing into the program's state: the hits are the same.
+    #[inline(always)]
+    fn prefetched(&self, node: &CwBvhNode, hit_mask: u32) -> u32 {
+        if hit_mask >> 24 != 0 {
+            let base = node.child_base_idx as usize;
+            prefetch(self.cw.nodes.get(base..).unwrap_or_default(), node.imask.count_ones() as usize);
+        }
+        let leaves = hit_mask & 0x00ff_ffff;
+        if leaves != 0 {
+            let first = node.primitive_base_idx as usize + leaves.trailing_zeros() as usize;
+            let count = (32 - leaves.leading_zeros() - leaves.trailing_zeros()) as usize;
+            prefetch(self.tris.get(first..).unwrap_or_default(), count);
+        }
+        hit_mask
+    }
+}
+
+/// Asks the CPU to bring the first `count` items of `items` into the cache (every 64-byte line
+/// they span); no effect where prefetching is not available.
+#[inline(always)]
+fn prefetch<T>(items: &[T], count: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let bytes = std::mem::size_of_val(&items[..count.min(items.len())]);
+        if bytes == 0 {
+            return;
+        }
+        let start = items.as_ptr().cast::<i8>();
+        // from the line holding the first byte to the line holding the last
+        let lines = ((start as usize + bytes - 1) >> 6) - ((start as usize) >> 6);
+        for l in 0..=lines {
+            // SAFETY: SSE is part of the x86_64 baseline, and a prefetch never faults (the
+            // address is only a hint; `wrapping_add` never dereferences it).
+            unsafe {
+                std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+                    start.wrapping_add(64 * l),
+                )
+            };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (items, count);
 }
 
 // `traverse!` names `UVec2` unqualified.
