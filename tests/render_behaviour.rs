@@ -215,3 +215,46 @@ material = "m"
         assert!(counters.shadow_rays as usize >= lit);
     }
 }
+
+/// The box-filtered film is each pixel's samples summed in order from zero and divided by spp,
+/// one `Context::sample` at a time, however the pixel loop groups its camera rays: spp 1, 3
+/// and 5 (no multiple of the packet width), tiles of 5 px on a 13×7 image (partial packets at
+/// tile ends), a scene with a sphere, a plane and a disk (every analytic kind's lanes), and a
+/// Monte Carlo mode beside `auto`.
+#[test]
+fn box_film_is_the_per_sample_mean_whatever_the_packets() {
+    let text = ASYM
+        .replace("resolution = [64, 48]", "resolution = [13, 7]")
+        .replace("filter = \"gaussian\"", "filter = \"box\"")
+        + r#"
+[[objects]]
+shape = "disk"
+transform = [{ scale = [0.6, 0.6, 0.6] }, { rotate = { axis = [1, 1, 0], angle = 20 } }, { translate = [-1.4, -0.2, 0.5] }]
+material = "white"
+"#;
+    for (spp, mode) in [(1, "auto"), (3, "auto"), (5, "hero:4"), (4, "auto")] {
+        let mut sc = parse(&text);
+        sc.settings.spp = spp;
+        sc.settings.spectral = prism::scene::SpectralMode::parse(mode).unwrap();
+        let opts = RenderOptions { tile: 5, threads: Some(1), ..RenderOptions::default() };
+        let film = render::render(&sc, &opts).unwrap().film;
+        let world = render::world::build(&sc).unwrap();
+        let plan = prism::plan::Plan::build(&sc).unwrap();
+        let ctx = render::integrator::Context::new(&sc, &world, &plan).unwrap();
+        let (mut scratch, mut counters) = (ctx.scratch(), Default::default());
+        let mut covered = 0;
+        for y in 0..sc.camera.height {
+            for x in 0..sc.camera.width {
+                let mut acc = DVec3::ZERO;
+                for s in 0..spp {
+                    acc += ctx.sample(x, y, s, &mut scratch, &mut counters).xyz;
+                }
+                let want = acc / spp as f64;
+                assert_eq!(film.at(x as usize, y as usize), want, "spp {spp} {mode}: pixel ({x}, {y})");
+                covered += usize::from(want.y > 0.0);
+            }
+        }
+        let _: &prism::render::stats::Counters = &counters;
+        assert!(covered > 40, "spp {spp}: only {covered} lit pixels");
+    }
+}

@@ -32,6 +32,7 @@ mod hit;
 mod interp;
 mod mesh;
 mod obj;
+pub mod packet;
 mod ply;
 mod ray;
 mod shape;

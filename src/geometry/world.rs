@@ -11,6 +11,7 @@ use glam::{DVec3, Vec2, Vec3};
 use super::bvh::{BvhHit, MeshBvh};
 use super::hit::{Hit, HitNeeds};
 use super::mesh::{TriangleMesh, face_normal};
+use super::packet;
 use super::ray::Ray;
 use super::shape::AnalyticShape;
 use super::triangle::hit_point;
@@ -156,6 +157,31 @@ impl World {
         self.intersect_origins(ray, shared)
     }
 
+    /// [`World::intersect_from`] of up to [`packet::LANES`] rays (`out[i]` for `rays[i]`, the
+    /// same bits): where every ray is valid and starts at `origin.o`, the analytic shapes are
+    /// solved for all of them at once, one ray per SIMD lane ([`packet`]), and only the closest
+    /// hit of each builds its record; otherwise ray by ray.
+    pub fn intersect_packet(&self, rays: &[Ray], origin: &SharedOrigin, out: &mut [Option<Hit>]) {
+        assert!(rays.len() <= packet::LANES && out.len() == rays.len(), "a packet of at most 4 rays");
+        let shared = origin.objects.len() == self.analytic.len()
+            && rays.iter().all(|r| r.o == origin.o && r.is_valid());
+        if !shared || rays.is_empty() {
+            for (o, r) in out.iter_mut().zip(rays) {
+                *o = self.intersect_from(r, origin);
+            }
+            return;
+        }
+        // idle lanes repeat the first ray; their answers are dropped
+        let lane = |i: usize| &rays[i.min(rays.len() - 1)];
+        let d = std::array::from_fn(|i| lane(i).d.to_array());
+        let t_min = std::array::from_fn(|i| lane(i).t_min);
+        let mut t_max = std::array::from_fn(|i| lane(i).t_max);
+        let best = packet::closest(&self.analytic, &origin.objects, &d, &t_min, &mut t_max);
+        for (i, (o, ray)) in out.iter_mut().zip(rays).enumerate() {
+            *o = self.closest_hit(ray, t_max[i], best[i].map(|(t, k, d)| (t, k, origin.objects[k], d)));
+        }
+    }
+
     /// [`World::intersect`] with the analytic shapes' object-space origins given, if known.
     fn intersect_origins(&self, ray: &Ray, origins: Option<&[DVec3]>) -> Option<Hit> {
         if !ray.is_valid() {
@@ -178,6 +204,13 @@ impl World {
                 t_max = (t as f32).next_up().min(t_max);
             }
         }
+        self.closest_hit(ray, t_max, best)
+    }
+
+    /// The closest hit given the analytic shapes' closest root (`(t, shape, object-space o, d)`)
+    /// and the range it left (`t_max`): a nearer mesh triangle's, or that root's record.
+    #[inline(always)]
+    fn closest_hit(&self, ray: &Ray, t_max: f32, best: Option<(f64, usize, DVec3, DVec3)>) -> Option<Hit> {
         if let Some(bvh) = &self.bvh
             && let Some(bh) = bvh.intersect(ray, t_max)
             && best.is_none_or(|(bt, ..)| (bh.hit.t as f64) < bt)
@@ -245,6 +278,60 @@ fn mesh_hit(m: &TriangleMesh, bh: &BvhHit) -> Hit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A packet's hits are `intersect_from`'s, ray by ray: spheres, a rectangle and a plane
+    /// with a mesh in front of some of them, packets of 1 to 4 rays, rays from the shared
+    /// origin and from elsewhere (the ray-by-ray fallback), and an invalid ray among them.
+    #[test]
+    fn a_packet_has_the_bits_of_intersect_from_per_ray() {
+        use crate::geometry::shape::ShapeKind;
+        use crate::geometry::transform::Transform;
+        let shapes: Vec<Shape> = vec![
+            AnalyticShape::sphere(Vec3::new(-1.2, 0.0, 0.0), 1.0).unwrap().into(),
+            AnalyticShape::sphere(Vec3::new(1.1, 0.3, -0.5), 0.7).unwrap().into(),
+            AnalyticShape::plane(Vec3::new(0.0, -1.0, 0.0), Vec3::Y).unwrap().into(),
+            AnalyticShape::transformed(
+                ShapeKind::Rectangle,
+                Transform::scale(DVec3::splat(2.0))
+                    .unwrap()
+                    .then(&Transform::translate(DVec3::new(0.0, 0.5, -3.0)).unwrap()),
+            )
+            .into(),
+            AnalyticShape::transformed(
+                ShapeKind::Disk,
+                Transform::translate(DVec3::new(-1.5, 1.0, -1.0)).unwrap(),
+            )
+            .into(),
+            super::super::uv_sphere(Vec3::new(0.2, 0.4, 1.5), 0.5, 12).into(),
+        ];
+        let world = World::new(shapes);
+        let eye = Vec3::new(0.1, 2.5, 6.0);
+        let shared = world.shared_origin(eye);
+        let (mut hits, mut objects) = (0, [0u32; 6]);
+        for i in 0..2048usize {
+            let n = 1 + i % 4;
+            let rays: Vec<Ray> = (0..n)
+                .map(|j| {
+                    let k = (4 * i + j) as f32;
+                    let (x, y) = ((k % 64.0) / 32.0 - 1.0, (k / 64.0).floor() / 64.0 - 1.0);
+                    let o = if i % 17 == 0 && j == 1 { Vec3::new(-3.0, 1.0, 4.0) } else { eye };
+                    let d = if i % 29 == 0 && j == 0 { Vec3::ZERO } else { Vec3::new(x, y - 0.4, -1.0) };
+                    Ray::new(o, d)
+                })
+                .collect();
+            let mut out = vec![None; n];
+            world.intersect_packet(&rays, &shared, &mut out);
+            for (r, got) in rays.iter().zip(&out) {
+                let want = world.intersect_from(r, &shared);
+                assert_eq!(*got, want, "packet {i}, ray {r:?}");
+                if let Some(h) = want {
+                    hits += 1;
+                    objects[h.object as usize] += 1;
+                }
+            }
+        }
+        assert!(hits > 2000 && objects.iter().all(|&k| k > 20), "{hits} hits, per object {objects:?}");
+    }
 
     #[test]
     fn intersect_from_a_shared_origin_has_the_bits_of_intersect() {

@@ -7,9 +7,11 @@
 
 use glam::DVec3;
 
-use super::integrator::Context;
+use super::integrator::{CameraSample, Context};
 use super::stats::Counters;
 use super::{filter_apron, gaussian_weight};
+use crate::geometry::packet::LANES;
+use crate::geometry::{Hit, Ray};
 use crate::output::LinearImage;
 use crate::scene::Filter;
 
@@ -89,21 +91,44 @@ pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResu
     let mut alpha = vec![0.0; n];
     match ctx.filter() {
         Filter::Box => {
+            // The camera samples go in packets of four, in pixel and sample order (across pixels
+            // when spp is not a multiple of four): their closest hits are solved together
+            // (`Context::camera_hits`), then each is shaded alone. Each pixel still sums its
+            // samples in order from zero, so the film has the bits of one sample at a time.
+            let mut packet: Vec<(usize, CameraSample)> = Vec::with_capacity(LANES);
+            let mut rays = [Ray::new(glam::Vec3::ZERO, glam::Vec3::Z); LANES];
+            let mut hits: [Option<Hit>; LANES] = [None; LANES];
+            let mut flush =
+                |packet: &mut Vec<(usize, CameraSample)>, xyz: &mut [DVec3], alpha: &mut [f64]| {
+                    let n = packet.len();
+                    for (r, (_, cs)) in rays.iter_mut().zip(packet.iter()) {
+                        *r = cs.ray;
+                    }
+                    ctx.camera_hits(&rays[..n], &mut hits[..n]);
+                    for ((i, cs), hit) in packet.drain(..).zip(hits.iter_mut()) {
+                        let smp = ctx.sample_hit(&cs, hit.take(), &mut scratch, &mut counters);
+                        xyz[i] += smp.xyz;
+                        alpha[i] += smp.coverage;
+                    }
+                };
             for y in 0..h {
                 for x in 0..w {
                     let (px, py) = (x0 + x, y0 + y);
-                    let mut acc = DVec3::ZERO;
-                    let mut cov = 0.0;
+                    let i = (y * w + x) as usize;
                     let pat = ctx.pixel_pattern(px, py);
                     for s in 0..spp {
-                        let smp = ctx.sample_in(&pat, px, py, s, &mut scratch, &mut counters);
-                        acc += smp.xyz;
-                        cov += smp.coverage;
+                        let (film, ray, key) = ctx.camera_ray(&pat, px, py, s);
+                        packet.push((i, CameraSample { film, ray, key, s }));
+                        if packet.len() == LANES {
+                            flush(&mut packet, &mut xyz, &mut alpha);
+                        }
                     }
-                    let i = (y * w + x) as usize;
-                    xyz[i] = acc / spp as f64;
-                    alpha[i] = cov / spp as f64;
                 }
+            }
+            flush(&mut packet, &mut xyz, &mut alpha);
+            for i in 0..n {
+                xyz[i] /= spp as f64;
+                alpha[i] /= spp as f64;
             }
         }
         Filter::Gaussian => {

@@ -31,6 +31,16 @@ use crate::geometry::{Frame, Hit, Ray, World};
 use crate::plan::Plan;
 use crate::scene::{Filter, LightSample, Scene};
 
+/// A camera sample before its ray is traced: film position, ray, pixel key and sample index
+/// (what [`Context::camera_ray`] gives for sample `s`).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct CameraSample {
+    pub film: (f64, f64),
+    pub ray: Ray,
+    pub key: u64,
+    pub s: u32,
+}
+
 /// What one sample returns.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SampleValue {
@@ -292,7 +302,13 @@ impl<'a> Context<'a> {
     /// (back-facing, one-sided) surface.
     #[inline(always)]
     pub(super) fn visible_hit(&self, ray: &Ray) -> Option<Result<(Hit, Vec3), ()>> {
-        let mut hit = self.world.intersect_from(ray, &self.camera_origin)?;
+        self.visible(ray, self.world.intersect_from(ray, &self.camera_origin))
+    }
+
+    /// [`Context::visible_hit`] of the camera ray `ray` whose closest hit is `hit`.
+    #[inline(always)]
+    fn visible(&self, ray: &Ray, hit: Option<Hit>) -> Option<Result<(Hit, Vec3), ()>> {
+        let mut hit = hit?;
         let mat = &self.scene.materials[self.scene.objects[hit.object as usize].material];
         let wo = -ray.d.normalize();
         if hit.ng.dot(wo) <= 0.0 {
@@ -329,14 +345,36 @@ impl<'a> Context<'a> {
         counters: &mut Counters,
     ) -> SampleValue {
         let (film, ray, key) = self.camera_ray(pat, px, py, s);
+        let hit = self.world.intersect_from(&ray, &self.camera_origin);
+        self.sample_hit(&CameraSample { film, ray, key, s }, hit, scratch, counters)
+    }
+
+    /// The closest hits of up to four camera rays (`out[i]` for `rays[i]`), solved together
+    /// ([`World::intersect_packet`]; the bits of one `intersect_from` per ray).
+    #[inline(always)]
+    pub(super) fn camera_hits(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
+        self.world.intersect_packet(rays, &self.camera_origin, out);
+    }
+
+    /// [`Context::sample_in`] after the camera ray of `cs` found `hit`: its value under the
+    /// scene's lights.
+    #[inline(always)]
+    pub(super) fn sample_hit(
+        &self,
+        cs: &CameraSample,
+        hit: Option<Hit>,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> SampleValue {
+        let CameraSample { film, ref ray, key, s } = *cs;
         counters.camera_rays += 1;
         if self.direct.active() {
-            let t = self.world.intersect_from(&ray, &self.camera_origin).map(|h| h.t);
-            if let Some(xyz) = self.direct.camera(self.scene, &ray, t) {
+            let t = hit.as_ref().map(|h| h.t);
+            if let Some(xyz) = self.direct.camera(self.scene, ray, t) {
                 return SampleValue { film, xyz, coverage: if t.is_some() { 1.0 } else { 0.0 } };
             }
         }
-        let (hit, wo) = match self.visible_hit(&ray) {
+        let (hit, wo) = match self.visible(ray, hit) {
             None => return SampleValue { film, xyz: DVec3::ZERO, coverage: 0.0 },
             Some(Err(())) => {
                 counters.camera_hits += 1;

@@ -1,0 +1,262 @@
+//! Rays four at a time: [`AnalyticShape::intersect_object`] for up to [`LANES`] object-space rays
+//! that share their origin (a pinhole camera's), one ray per SIMD lane.
+//!
+//! Every lane computes what the scalar code computes, in the same order, as IEEE operations
+//! that are correctly rounded in any lane: the sure-miss test and the solver of
+//! `geometry::shape` (sphere: the cancellation-free discriminant `a (1 − |l|)(1 + |l|)` of
+//! Haines et al., *Ray Tracing Gems* ch. 7; flat shapes: `t = −o_z / d_z`), the object-space
+//! direction as glam's `DMat4::transform_vector3` forms it. The scalar code's early returns
+//! become lane masks, so a lane's `t` and verdict carry the scalar answer's bits (tests below).
+//! The loop over lanes is compiled for the SSE2 baseline and, where the CPU has it (checked at
+//! run time), for AVX2 (no FMA: fused products would round differently).
+
+use glam::{DMat4, DVec3};
+
+use super::shape::{AnalyticShape, ShapeKind};
+
+/// Rays per packet.
+pub const LANES: usize = 4;
+
+type F = [f64; LANES];
+
+/// Object-space directions and ray ranges of a packet, by coordinate.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Lanes {
+    pub dx: F,
+    pub dy: F,
+    pub dz: F,
+    pub t_min: F,
+    pub t_max: F,
+}
+
+impl Lanes {
+    /// The directions `d` (world space, f32) carried to object space by `inverse` exactly as
+    /// `DMat4::transform_vector3` does, with the ranges `(t_min, t_max)` widened to f64.
+    #[inline(always)]
+    pub(super) fn new(
+        inverse: &DMat4,
+        d: &[[f32; 3]; LANES],
+        t_min: &[f32; LANES],
+        t_max: &[f32; LANES],
+    ) -> Lanes {
+        let (x, y, z) = (inverse.x_axis, inverse.y_axis, inverse.z_axis);
+        let mut l = Lanes::default();
+        for i in 0..LANES {
+            let [vx, vy, vz] = d[i].map(f64::from);
+            l.dx[i] = (x.x * vx + y.x * vy) + z.x * vz;
+            l.dy[i] = (x.y * vx + y.y * vy) + z.y * vz;
+            l.dz[i] = (x.z * vx + y.z * vy) + z.z * vz;
+            l.t_min[i] = t_min[i] as f64;
+            l.t_max[i] = t_max[i] as f64;
+        }
+        l
+    }
+
+    /// Lane `i`'s object-space direction.
+    #[inline(always)]
+    pub(super) fn d(&self, i: usize) -> DVec3 {
+        DVec3::new(self.dx[i], self.dy[i], self.dz[i])
+    }
+}
+
+/// Per lane, [`AnalyticShape::intersect_object`] of `o + t·d` over the lane's range: the root
+/// and whether there is one (the root of a lane without one is meaningless).
+#[inline(always)]
+pub(super) fn intersect_lanes(kind: ShapeKind, o: DVec3, l: &Lanes) -> (F, [bool; LANES]) {
+    let mut t = [0.0; LANES];
+    let mut ok = [false; LANES];
+    match kind {
+        ShapeKind::Sphere => sphere_lanes(o, l, &mut t, &mut ok),
+        ShapeKind::Rectangle => flat_lanes(o, l, &mut t, &mut ok, |x, y| (x.abs() <= 1.0) & (y.abs() <= 1.0)),
+        ShapeKind::Disk => flat_lanes(o, l, &mut t, &mut ok, |x, y| x * x + y * y <= 1.0),
+        ShapeKind::Plane => flat_lanes(o, l, &mut t, &mut ok, |x, y| x.is_finite() & y.is_finite()),
+    }
+    (t, ok)
+}
+
+/// One value per lane from `f(lane)`: each step of a kernel a whole array, which the compiler
+/// turns into one SIMD instruction per operation.
+#[inline(always)]
+fn lanes(f: impl FnMut(usize) -> f64) -> F {
+    std::array::from_fn(f)
+}
+
+/// The sphere's lanes: `sphere_surely_missed`, then `AnalyticShape::solve`.
+#[inline(always)]
+fn sphere_lanes(o: DVec3, l: &Lanes, t: &mut F, ok: &mut [bool; LANES]) {
+    let (dx, dy, dz) = (&l.dx, &l.dy, &l.dz);
+    let oo = (o.x * o.x + o.y * o.y) + o.z * o.z;
+    let c = oo - 1.0;
+    let a = lanes(|i| (dx[i] * dx[i] + dy[i] * dy[i]) + dz[i] * dz[i]);
+    let b = lanes(|i| (o.x * dx[i] + o.y * dy[i]) + o.z * dz[i]);
+    let ba = lanes(|i| b[i] / a[i]);
+    let (lx, ly, lz) =
+        (lanes(|i| o.x - dx[i] * ba[i]), lanes(|i| o.y - dy[i] * ba[i]), lanes(|i| o.z - dz[i] * ba[i]));
+    let ll = lanes(|i| ((lx[i] * lx[i] + ly[i] * ly[i]) + lz[i] * lz[i]).sqrt());
+    let disc = lanes(|i| a[i] * (1.0 - ll[i]) * (1.0 + ll[i]));
+    let q = lanes(|i| -(b[i] + disc[i].sqrt().copysign(b[i])));
+    let (r0, r1) = (lanes(|i| q[i] / a[i]), lanes(|i| c / q[i]));
+    for i in 0..LANES {
+        // `&` and `|`, not `&&` and `||`: every lane computes every test, without branches
+        let missed = (a[i] >= 1e-150)
+            & ((l.t_min[i] >= 0.0) & (c > 0.0) & (b[i] > 0.0)
+                | (b[i] * b[i] - a[i] * c < -1e-9 * (b[i] * b[i] + a[i] * (oo + 1.0))));
+        let (t0, t1) = if r0[i] <= r1[i] { (r0[i], r1[i]) } else { (r1[i], r0[i]) };
+        let in0 = (t0 > l.t_min[i]) & (t0 < l.t_max[i]);
+        let in1 = (t1 > l.t_min[i]) & (t1 < l.t_max[i]);
+        t[i] = if in0 { t0 } else { t1 };
+        ok[i] = !missed & (disc[i] >= 0.0) & (q[i] != 0.0) & (in0 | in1);
+    }
+}
+
+/// The flat shapes' lanes: `t = −o_z / d_z` in range with the point `(x, y)` on the shape.
+#[inline(always)]
+fn flat_lanes(o: DVec3, l: &Lanes, t: &mut F, ok: &mut [bool; LANES], on: impl Fn(f64, f64) -> bool) {
+    for i in 0..LANES {
+        let (dx, dy, dz) = (l.dx[i], l.dy[i], l.dz[i]);
+        let missed = (l.t_min[i] >= 0.0) & (o.z * dz > 0.0);
+        let ti = -o.z / dz;
+        let (x, y) = (o.x + ti * dx, o.y + ti * dy);
+        t[i] = ti;
+        ok[i] = !missed & (dz != 0.0) & (ti > l.t_min[i]) & (ti < l.t_max[i]) & on(x, y);
+    }
+}
+
+/// [`intersect_lanes`] for every lane of several shapes in turn, as the scalar search does:
+/// shape by shape, each lane's range shrinking to just above its closest root so far
+/// (`(t as f32).next_up()`), a later shape winning only when strictly closer. Returns per lane
+/// the closest root, the index of its shape in `shapes` and its object-space direction
+/// (`origins[k]`: the shared origin in shape `k`'s object space).
+#[inline(always)]
+fn closest_lanes(
+    shapes: &[(u32, AnalyticShape)],
+    origins: &[DVec3],
+    d: &[[f32; 3]; LANES],
+    t_min: &[f32; LANES],
+    t_max: &mut [f32; LANES],
+) -> [Option<(f64, usize, DVec3)>; LANES] {
+    let mut best: [Option<(f64, usize, DVec3)>; LANES] = [None; LANES];
+    for (k, ((_, s), o)) in shapes.iter().zip(origins).enumerate() {
+        let lanes = Lanes::new(s.to_world().inverse_matrix(), d, t_min, t_max);
+        let (t, ok) = intersect_lanes(s.kind, *o, &lanes);
+        for i in 0..LANES {
+            if ok[i] && best[i].is_none_or(|(bt, ..)| t[i] < bt) {
+                best[i] = Some((t[i], k, lanes.d(i)));
+                t_max[i] = (t[i] as f32).next_up().min(t_max[i]);
+            }
+        }
+    }
+    best
+}
+
+/// [`closest_lanes`] with the widest instructions this CPU has.
+pub(super) fn closest(
+    shapes: &[(u32, AnalyticShape)],
+    origins: &[DVec3],
+    d: &[[f32; 3]; LANES],
+    t_min: &[f32; LANES],
+    t_max: &mut [f32; LANES],
+) -> [Option<(f64, usize, DVec3)>; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked above), all `closest_avx2` requires.
+        return unsafe { closest_avx2(shapes, origins, d, t_min, t_max) };
+    }
+    closest_lanes(shapes, origins, d, t_min, t_max)
+}
+
+/// [`closest_lanes`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn closest_avx2(
+    shapes: &[(u32, AnalyticShape)],
+    origins: &[DVec3],
+    d: &[[f32; 3]; LANES],
+    t_min: &[f32; LANES],
+    t_max: &mut [f32; LANES],
+) -> [Option<(f64, usize, DVec3)>; LANES] {
+    closest_lanes(shapes, origins, d, t_min, t_max)
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::geometry::ray::Ray;
+    use crate::geometry::transform::Transform;
+
+    fn stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut k = seed;
+        move || {
+            k = k.wrapping_add(1);
+            2.0 * crate::render::sampler::uniform(seed, k, 0, 0) - 1.0
+        }
+    }
+
+    /// Each lane's verdict and root have the bits of the scalar `intersect_object`, for every
+    /// kind, for rays through, beside and tangent to the shape, from outside and inside, with
+    /// `t_min` 0 and below 0 and finite and infinite `t_max`, in both compiled copies.
+    #[test]
+    fn every_lane_is_the_scalar_intersection() {
+        let mut u = stream(11);
+        let mut hits = 0;
+        for kind in [ShapeKind::Sphere, ShapeKind::Rectangle, ShapeKind::Disk, ShapeKind::Plane] {
+            // scaled unevenly and turned, so that every matrix entry enters the directions
+            let t = Transform::scale(DVec3::new(1.5, 0.7, 1.1))
+                .unwrap()
+                .then(&Transform::rotate(DVec3::new(1.0, 2.0, 0.5), 37.0).unwrap())
+                .then(&Transform::translate(DVec3::new(0.3, -0.2, 0.5)).unwrap());
+            let s = AnalyticShape::transformed(kind, t);
+            for i in 0..5000 {
+                let o = Vec3::new(u() as f32, u() as f32, u() as f32) * [0.5, 3.0, 40.0][i % 3];
+                let mut d = [[0.0f32; 3]; LANES];
+                let t_min = [if i % 7 == 0 { -1.0 } else { 0.0 }; LANES];
+                let t_max = [if i % 4 == 0 { 2.0 } else { f32::INFINITY }; LANES];
+                for dl in d.iter_mut() {
+                    let target = Vec3::new(u() as f32, u() as f32, u() as f32) * 1.6;
+                    let v = if i % 5 == 0 { Vec3::new(u() as f32, u() as f32, 0.0) } else { target - o };
+                    *dl = v.to_array();
+                }
+                let oo = s.object_origin(o);
+                let lanes = Lanes::new(s.to_world().inverse_matrix(), &d, &t_min, &t_max);
+                let (tl, ok) = intersect_lanes(kind, oo, &lanes);
+                for j in 0..LANES {
+                    let ray = Ray { o, d: Vec3::from(d[j]), t_min: t_min[j], t_max: t_max[j] };
+                    let want = s.intersect_t(&ray);
+                    let got = ok[j].then_some(tl[j]);
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{kind:?} ray {ray:?}");
+                    hits += want.is_some() as u32;
+                }
+            }
+        }
+        assert!(hits > 20_000, "{hits} hits: the sweep must hit often");
+    }
+
+    #[test]
+    fn both_compiled_copies_find_the_same_closest_hits() {
+        let mut u = stream(5);
+        let shapes: Vec<(u32, AnalyticShape)> = [
+            AnalyticShape::sphere(Vec3::new(0.0, 0.0, -3.0), 1.0).unwrap(),
+            AnalyticShape::sphere(Vec3::new(0.5, 0.2, -2.0), 0.4).unwrap(),
+            AnalyticShape::plane(Vec3::new(0.0, -1.0, 0.0), Vec3::Y).unwrap(),
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, s)| (i as u32, s))
+        .collect();
+        let origins: Vec<DVec3> = shapes.iter().map(|(_, s)| s.object_origin(Vec3::ZERO)).collect();
+        for _ in 0..2000 {
+            let mut d = [[0.0f32; 3]; LANES];
+            for dl in d.iter_mut() {
+                *dl = [u() as f32, u() as f32, -1.0];
+            }
+            let mut tm_a = [f32::INFINITY; LANES];
+            let a = closest_lanes(&shapes, &origins, &d, &[0.0; LANES], &mut tm_a);
+            let mut tm_b = [f32::INFINITY; LANES];
+            let b = closest(&shapes, &origins, &d, &[0.0; LANES], &mut tm_b);
+            assert_eq!(a, b);
+            assert_eq!(tm_a, tm_b);
+        }
+    }
+}
