@@ -217,13 +217,14 @@ material = "m"
 }
 
 /// The box-filtered film is each pixel's samples summed in order from zero and divided by spp,
-/// one `Context::sample` at a time, however the pixel loop groups its camera rays: spp 1, 3
-/// and 5 (no multiple of the packet width), tiles of 5 px on a 13×7 image (partial packets at
-/// tile ends), a scene with a sphere, a plane and a disk (every analytic kind's lanes), and a
-/// Monte Carlo mode beside `auto`.
+/// one `Context::sample` at a time, however the pixel loop groups its camera rays: spp 1, 3, 4
+/// and 5 (three of them no multiple of the packet width), tiles of 5 px on a 13×7 image
+/// (partial packets at tile ends), a sphere, a plane and a disk (every analytic kind's lanes),
+/// a Monte Carlo mode beside `auto`, and an area light (the path that asks the direct-lighting
+/// integrator about the camera ray first). Colour, coverage and the camera-ray counters agree.
 #[test]
 fn box_film_is_the_per_sample_mean_whatever_the_packets() {
-    let text = ASYM
+    let base = ASYM
         .replace("resolution = [64, 48]", "resolution = [13, 7]")
         .replace("filter = \"gaussian\"", "filter = \"box\"")
         + r#"
@@ -232,29 +233,51 @@ shape = "disk"
 transform = [{ scale = [0.6, 0.6, 0.6] }, { rotate = { axis = [1, 1, 0], angle = 20 } }, { translate = [-1.4, -0.2, 0.5] }]
 material = "white"
 "#;
-    for (spp, mode) in [(1, "auto"), (3, "auto"), (5, "hero:4"), (4, "auto")] {
-        let mut sc = parse(&text);
+    let area = base.clone()
+        + r#"
+[[lights]]
+type = "area"
+shape = "rectangle"
+transform = [{ scale = [0.8, 0.8, 0.8] }, { rotate = { axis = [1, 0, 0], angle = 90 } }, { translate = [-0.5, 2.5, 0.5] }]
+spectrum = "D65"
+radiance_scale = 4
+"#;
+    for (text, spp, mode) in
+        [(&base, 1, "auto"), (&base, 3, "auto"), (&base, 5, "hero:4"), (&base, 4, "auto"), (&area, 3, "auto")]
+    {
+        let mut sc = parse(text);
         sc.settings.spp = spp;
         sc.settings.spectral = prism::scene::SpectralMode::parse(mode).unwrap();
         let opts = RenderOptions { tile: 5, threads: Some(1), ..RenderOptions::default() };
-        let film = render::render(&sc, &opts).unwrap().film;
+        let out = render::render(&sc, &opts).unwrap();
         let world = render::world::build(&sc).unwrap();
         let plan = prism::plan::Plan::build(&sc).unwrap();
         let ctx = render::integrator::Context::new(&sc, &world, &plan).unwrap();
-        let (mut scratch, mut counters) = (ctx.scratch(), Default::default());
+        let (mut scratch, mut counters) = (ctx.scratch(), prism::render::stats::Counters::default());
+        let (w, h) = (sc.camera.width, sc.camera.height);
+        let mut alpha = Vec::new();
         let mut covered = 0;
-        for y in 0..sc.camera.height {
-            for x in 0..sc.camera.width {
-                let mut acc = DVec3::ZERO;
+        for y in 0..h {
+            for x in 0..w {
+                let (mut acc, mut cov) = (DVec3::ZERO, 0.0);
                 for s in 0..spp {
-                    acc += ctx.sample(x, y, s, &mut scratch, &mut counters).xyz;
+                    let v = ctx.sample(x, y, s, &mut scratch, &mut counters);
+                    acc += v.xyz;
+                    cov += v.coverage;
                 }
                 let want = acc / spp as f64;
-                assert_eq!(film.at(x as usize, y as usize), want, "spp {spp} {mode}: pixel ({x}, {y})");
+                let got = out.film.at(x as usize, y as usize);
+                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+                assert_eq!(bits(got), bits(want), "{mode}, spp {spp}: pixel ({x}, {y})");
+                alpha.push((cov / spp as f64) as f32);
                 covered += usize::from(want.y > 0.0);
             }
         }
-        let _: &prism::render::stats::Counters = &counters;
-        assert!(covered > 40, "spp {spp}: only {covered} lit pixels");
+        let image = out.film.to_image(true, false, Vec::new());
+        let got_alpha: Vec<f32> = image.alpha.expect("alpha asked for");
+        assert_eq!(got_alpha, alpha, "{mode}, spp {spp}: coverage");
+        assert_eq!(out.stats.camera_rays, counters.camera_rays, "{mode}, spp {spp}");
+        assert_eq!(out.stats.camera_hits, counters.camera_hits, "{mode}, spp {spp}");
+        assert!(covered > 40, "{mode}, spp {spp}: only {covered} lit pixels");
     }
 }

@@ -299,8 +299,8 @@ impl MeshBvh {
 impl MeshBvh {
     /// Starts loading what the traversal reads next after `node` hit the children in
     /// `hit_mask` (obvhs's mask: bits 24–31 internal children, bits 0–23 leaf triangles from
-    /// `primitive_base_idx`): the node's internal children (stored together) and the hit
-    /// triangles. On a mesh larger than the cache these loads are most of a ray's time, and
+    /// `primitive_base_idx`): all of the node's internal children (stored together) and the
+    /// leaf triangles from the first hit one to the last (with any unhit ones between). On a mesh larger than the cache these loads are most of a ray's time, and
     /// they overlap with the node and triangle tests instead of stalling them. A prefetch reads
     /// nothing into the program's state: the hits are the same.
     #[inline(always)]

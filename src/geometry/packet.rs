@@ -194,9 +194,10 @@ mod tests {
         }
     }
 
-    /// Each lane's verdict and root have the bits of the scalar `intersect_object`, for every
-    /// kind, for rays through, beside and tangent to the shape, from outside and inside, with
-    /// `t_min` 0 and below 0 and finite and infinite `t_max`, in both compiled copies.
+    /// Each lane's verdict and root (the baseline copy) have the bits of the scalar
+    /// `intersect_object`, for every kind, for rays toward random points around the shape and
+    /// in random directions, from outside and inside, with `t_min` 0 and below 0 and finite and
+    /// infinite `t_max`.
     #[test]
     fn every_lane_is_the_scalar_intersection() {
         let mut u = stream(11);
@@ -233,6 +234,8 @@ mod tests {
         assert!(hits > 20_000, "{hits} hits: the sweep must hit often");
     }
 
+    /// The copy the dispatch picks (AVX2 on most x86-64 CPUs; the baseline itself elsewhere,
+    /// where this cannot fail) finds the baseline's closest hits, ranges and directions.
     #[test]
     fn both_compiled_copies_find_the_same_closest_hits() {
         let mut u = stream(5);
@@ -251,10 +254,11 @@ mod tests {
             for dl in d.iter_mut() {
                 *dl = [u() as f32, u() as f32, -1.0];
             }
-            let mut tm_a = [f32::INFINITY; LANES];
-            let a = closest_lanes(&shapes, &origins, &d, &[0.0; LANES], &mut tm_a);
-            let mut tm_b = [f32::INFINITY; LANES];
-            let b = closest(&shapes, &origins, &d, &[0.0; LANES], &mut tm_b);
+            let t_min = [0.0, -1.0, 0.0, 2.5];
+            let mut tm_a = [f32::INFINITY, 3.0, f32::INFINITY, 2.6];
+            let mut tm_b = tm_a;
+            let a = closest_lanes(&shapes, &origins, &d, &t_min, &mut tm_a);
+            let b = closest(&shapes, &origins, &d, &t_min, &mut tm_b);
             assert_eq!(a, b);
             assert_eq!(tm_a, tm_b);
         }

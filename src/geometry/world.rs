@@ -157,12 +157,20 @@ impl World {
         self.intersect_origins(ray, shared)
     }
 
-    /// [`World::intersect_from`] of up to [`packet::LANES`] rays (`out[i]` for `rays[i]`, the
-    /// same bits): where every ray is valid and starts at `origin.o`, the analytic shapes are
-    /// solved for all of them at once, one ray per SIMD lane ([`packet`]), and only the closest
-    /// hit of each builds its record; otherwise ray by ray.
+    /// [`World::intersect_from`] of each ray (`out[i]` for `rays[i]`, as many as both slices
+    /// have; the same bits), [`packet::LANES`] rays at a time: where every ray of a packet is
+    /// valid and starts at `origin.o`, the analytic shapes are solved for all of them at once,
+    /// one ray per SIMD lane ([`packet`]), and only the closest hit of each builds its record;
+    /// otherwise ray by ray.
     pub fn intersect_packet(&self, rays: &[Ray], origin: &SharedOrigin, out: &mut [Option<Hit>]) {
-        assert!(rays.len() <= packet::LANES && out.len() == rays.len(), "a packet of at most 4 rays");
+        if rays.len() > packet::LANES || out.len() > packet::LANES {
+            for (r, o) in rays.chunks(packet::LANES).zip(out.chunks_mut(packet::LANES)) {
+                self.intersect_packet(r, origin, o);
+            }
+            return;
+        }
+        let n = rays.len().min(out.len());
+        let (rays, out) = (&rays[..n], &mut out[..n]);
         let shared = origin.objects.len() == self.analytic.len()
             && rays.iter().all(|r| r.o == origin.o && r.is_valid());
         if !shared || rays.is_empty() {
@@ -171,7 +179,7 @@ impl World {
             }
             return;
         }
-        // idle lanes repeat the first ray; their answers are dropped
+        // idle lanes repeat the last ray; their answers are dropped
         let lane = |i: usize| &rays[i.min(rays.len() - 1)];
         let d = std::array::from_fn(|i| lane(i).d.to_array());
         let t_min = std::array::from_fn(|i| lane(i).t_min);
@@ -279,9 +287,10 @@ fn mesh_hit(m: &TriangleMesh, bh: &BvhHit) -> Hit {
 mod tests {
     use super::*;
 
-    /// A packet's hits are `intersect_from`'s, ray by ray: spheres, a rectangle and a plane
-    /// with a mesh in front of some of them, packets of 1 to 4 rays, rays from the shared
-    /// origin and from elsewhere (the ray-by-ray fallback), and an invalid ray among them.
+    /// A packet's hits are `intersect_from`'s, ray by ray (every field equal; a hit's fields
+    /// are never NaN): spheres, a rectangle, a disk and a plane with a mesh in front of some of
+    /// them, packets of 1 to 8 rays, rays from the shared origin and from elsewhere (the
+    /// ray-by-ray fallback), an invalid ray among them, `t_min` below 0 and finite `t_max`.
     #[test]
     fn a_packet_has_the_bits_of_intersect_from_per_ray() {
         use crate::geometry::shape::ShapeKind;
@@ -316,11 +325,19 @@ mod tests {
                     let (x, y) = ((k % 64.0) / 32.0 - 1.0, (k / 64.0).floor() / 64.0 - 1.0);
                     let o = if i % 17 == 0 && j == 1 { Vec3::new(-3.0, 1.0, 4.0) } else { eye };
                     let d = if i % 29 == 0 && j == 0 { Vec3::ZERO } else { Vec3::new(x, y - 0.4, -1.0) };
-                    Ray::new(o, d)
+                    // some rays start behind the eye, some stop short
+                    let t_min = if i % 5 == 1 { -2.0 } else { 0.0 };
+                    let t_max = if i % 7 == 3 { 6.5 } else { f32::INFINITY };
+                    Ray { o, d, t_min, t_max }
                 })
                 .collect();
             let mut out = vec![None; n];
             world.intersect_packet(&rays, &shared, &mut out);
+            // longer slices go four at a time, a shorter `out` takes its share
+            let mut twice = vec![None; 2 * n];
+            world.intersect_packet(&[rays.clone(), rays.clone()].concat(), &shared, &mut twice);
+            assert_eq!(twice[..n], out[..]);
+            assert_eq!(twice[n..], out[..]);
             for (r, got) in rays.iter().zip(&out) {
                 let want = world.intersect_from(r, &shared);
                 assert_eq!(*got, want, "packet {i}, ray {r:?}");

@@ -29,6 +29,14 @@ pub(super) struct Nk1nm {
     inv_s: Vec<f64>,
     /// Wavelengths of vacuum (n = ±1, k = 0), where R = 0 at every angle.
     vacuum: Vec<usize>,
+    /// 1 where the wavelength is not vacuum: only those lanes' roots must be in range (a
+    /// vacuum lane's answer is replaced by 0 whatever it computed).
+    checked: Vec<u32>,
+}
+
+/// n = ±1, k = 0: `conductor_polarized_f64`'s vacuum, R = 0.
+fn is_vacuum((n, k): (f64, f64)) -> bool {
+    k == 0.0 && n.abs() == 1.0
 }
 
 /// Where `sum_of_squares_root` takes the plain root (`2⁻⁵⁰⁰ < max(|x|, |y|) < 2⁵⁰⁰`).
@@ -45,7 +53,8 @@ impl Nk1nm {
         Nk1nm {
             n: nk.iter().zip(&inv_s).map(|(&(n, _), &s)| n * s).collect(),
             k: nk.iter().zip(&inv_s).map(|(&(_, k), &s)| k * s).collect(),
-            vacuum: (0..nk.len()).filter(|&i| nk[i].1 == 0.0 && nk[i].0.abs() == 1.0).collect(),
+            vacuum: (0..nk.len()).filter(|&i| is_vacuum(nk[i])).collect(),
+            checked: nk.iter().map(|&p| u32::from(!is_vacuum(p))).collect(),
             inv_s,
             nk,
         }
@@ -57,10 +66,11 @@ impl Nk1nm {
         &self.nk
     }
 
-    /// `out[i] = conductor_f64(cos_theta, n_i, k_i)` for every wavelength (`out` as long as the
-    /// pairs).
+    /// `out[i] = conductor_f64(cos_theta, n_i, k_i)` for every wavelength (as many as both
+    /// `out` and the pairs have; the rest of a longer `out` is left as it is).
     pub(super) fn eval(&self, cos_theta: f64, out: &mut [f64]) {
-        assert_eq!(out.len(), self.nk.len(), "one output per wavelength");
+        let len = out.len().min(self.nk.len());
+        let out = &mut out[..len];
         let c = clamp_cos(cos_theta);
         let outside = self.fill_best(c, out);
         if outside > 0 {
@@ -69,7 +79,7 @@ impl Nk1nm {
             }
             return;
         }
-        for &i in &self.vacuum {
+        for &i in self.vacuum.iter().take_while(|&&i| i < len) {
             out[i] = 0.0;
         }
     }
@@ -81,37 +91,37 @@ impl Nk1nm {
             // SAFETY: the CPU has AVX2 (checked above), all `fill_avx2` requires.
             return unsafe { self.fill_avx2(c, out) };
         }
-        fill(c, &self.n, &self.k, &self.inv_s, out)
+        fill(c, self, out)
     }
 
     /// [`fill`] compiled for AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn fill_avx2(&self, c: f64, out: &mut [f64]) -> u32 {
-        fill(c, &self.n, &self.k, &self.inv_s, out)
+        fill(c, self, out)
     }
 
     /// The SSE2 copy, for the tests (the dispatch picks AVX2 where it can).
     #[cfg(test)]
     fn fill_baseline(&self, c: f64, out: &mut [f64]) -> u32 {
-        fill(c, &self.n, &self.k, &self.inv_s, out)
+        fill(c, self, out)
     }
 }
 
 /// The scalar reference's arithmetic after its scaling, at every wavelength, with the plain
-/// √(t1² + p²); returns how many wavelengths lie outside the range where that root is the
-/// reference's.
+/// √(t1² + p²); returns how many wavelengths other than vacuum lie outside the range where that
+/// root is the reference's.
 #[inline(always)]
-fn fill(c: f64, n: &[f64], k: &[f64], inv_s: &[f64], out: &mut [f64]) -> u32 {
+fn fill(c: f64, t: &Nk1nm, out: &mut [f64]) -> u32 {
     let len = out.len();
-    let (n, k, inv_s) = (&n[..len], &k[..len], &inv_s[..len]);
+    let (n, k, inv_s, checked) = (&t.n[..len], &t.k[..len], &t.inv_s[..len], &t.checked[..len]);
     let mut outside = 0u32;
     for i in 0..len {
         let (n, k, s) = (n[i], k[i], inv_s[i]);
         let t1 = t1_f64(n, k, c, s);
         let p = 2.0 * (n * k).abs();
         let m = t1.abs().max(p.abs());
-        outside += u32::from(!(m > LO && m < HI));
+        outside += checked[i] & u32::from(!(m > LO && m < HI));
         let h = (t1 * t1 + p * p).sqrt();
         let (rs, rp) = reflectances(c, c * s, s, t1, h, p);
         out[i] = 0.5 * (rs + rp);
@@ -205,7 +215,17 @@ mod tests {
         t.eval(0.5, &mut out);
         assert_eq!(out[0], 0.0);
         assert_eq!(out[3], 0.0);
-        assert_eq!(t.fill_baseline(0.5, &mut out.clone()), 0, "1e-200 · 1.5 · 2 is still in range");
+        // p = 3e-200 is below the plain root's range, but t1 (≈ 1.5) is not, and their larger decides
+        assert_eq!(t.fill_baseline(0.5, &mut out.clone()), 0, "max(|t1|, p) is in range");
+        // vacuum at grazing incidence has t1 = p = 0 but is not counted: its answer is 0 anyway
+        assert_eq!(t.fill_baseline(0.0, &mut out.clone()), 0, "vacuum lanes are not checked");
+        let mut short = [9.0; 2];
+        t.eval(0.5, &mut short);
+        assert_eq!(
+            short[1].to_bits(),
+            conductor_f64(0.5, 1.5, 1e-200).to_bits(),
+            "a short buffer gets its share"
+        );
         let tiny = Nk1nm::new(vec![(1e-160, 1e-160), (0.3, 3.0)]);
         let mut o2 = vec![0.0; 2];
         assert_eq!(tiny.fill_baseline(1.0, &mut o2.clone()), 1, "t1 and p below 2^-500 at normal incidence");
