@@ -2,7 +2,10 @@
 //! f64 XYZ and coverage bits, no file metadata), one line per (scene, mode): the evidence that a
 //! refactoring leaves every render bit-identical (`tools/refactor/render_hashes.sh`).
 //!
-//! `cargo run --release --example render_hashes -- [--width W] [--spp N] SCENE...`
+//! `cargo run --release --example render_hashes -- [--width W] [--spp N] [--simd-baseline] SCENE...`
+//!
+//! `--simd-baseline` renders with the lane kernels' baseline copies (`prism::simd`): its lines
+//! must equal the default's.
 
 use std::hash::Hasher;
 
@@ -39,6 +42,10 @@ fn main() {
         }
     };
     let (width, spp) = (take("--width", 48), take("--spp", 4));
+    if let Some(i) = args.iter().position(|a| a == "--simd-baseline") {
+        args.remove(i);
+        prism::simd::set_baseline_only(true);
+    }
     for path in &args {
         for mode in MODES {
             let line = match hash_one(path, mode, width, spp) {

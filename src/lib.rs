@@ -9,7 +9,8 @@
 //! * [`scene`]: the scene model and its readers; [`render`]: the direct-lighting renderer;
 //! * [`output`]: EXR and PNG writers (atomic); [`report`]: figures (a tiny SVG plotter);
 //! * [`error`]: input errors with file/line/column and their exit codes; [`limits`]: bounded
-//!   reads of every input file (`docs/limits.md`).
+//!   reads of every input file (`docs/limits.md`); [`simd`]: which instructions the lane
+//!   kernels use (the same bits either way).
 
 pub mod brdf;
 pub mod colour;
@@ -21,6 +22,7 @@ pub mod plan;
 pub mod render;
 pub mod report;
 pub mod scene;
+pub mod simd;
 pub mod spectrum;
 pub mod stability;
 pub mod texture;

@@ -190,3 +190,53 @@ fn render_notes_the_spike_only_when_some_light_has_no_radius() {
     let two = format!("{with}\n[[lights]]\ntype = \"point\"\nposition = [-2, 2, 3]\npower_w = 50\n");
     assert_eq!(note(&two), 1, "one light without a radius: a note");
 }
+
+/// `--simd baseline` and the default (AVX2 where the CPU has it) write the same bytes: the lane
+/// kernels (camera-ray packets over every analytic kind, the conductor tables of `auto`) give
+/// the scalar code's bits in either copy. Copper spheres (Mitsuba fixture), the lecture scene
+/// and an area-lit copper sphere, in `auto` and a Monte Carlo mode, at spp 3 (partial packets).
+/// `--stats` names the copy that ran; an unknown value is a usage error (exit 2).
+#[test]
+fn simd_copies_write_the_same_bytes() {
+    let d = tmpdir("simd");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scenes = [
+        "tests/fixtures/mitsuba/cu_spheres.xml",
+        "scenes/lecture.toml",
+        "tests/fixtures/mitsuba/area_copper.xml",
+    ];
+    let render = |scene: &str, mode: &str, simd: &str| {
+        let out = d.join(format!("{}_{mode}_{simd}.exr", scene.replace('/', "_")));
+        let stats = out.with_extension("json");
+        let o = prism()
+            .arg("render")
+            .arg(root.join(scene))
+            .arg("-o")
+            .arg(&out)
+            .args(["--quiet", "--width", "40", "--height", "24", "--spp", "3", "--spectral", mode])
+            .args(["--simd", simd, "--stats"])
+            .arg(&stats)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{scene} {mode} {simd}: {}", String::from_utf8_lossy(&o.stderr));
+        let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        (std::fs::read(&out).unwrap(), s["simd"].as_str().unwrap().to_string())
+    };
+    for scene in scenes {
+        for mode in ["auto", "hero:4"] {
+            let (auto, ran) = render(scene, mode, "auto");
+            let (base, ran_base) = render(scene, mode, "baseline");
+            assert!(auto == base, "{scene} {mode}: the {ran} and baseline images differ");
+            assert_eq!(ran_base, "baseline");
+            assert_eq!(ran, prism::simd::level().name(), "the default is the widest copy");
+        }
+    }
+    let o = prism()
+        .args(["render", "scenes/lecture.toml", "-o"])
+        .arg(d.join("x.png"))
+        .args(["--simd", "avx9"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!d.join("x.png").exists());
+}

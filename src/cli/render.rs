@@ -74,6 +74,10 @@ pub struct RenderArgs {
     /// Tile edge in pixels (does not change the image).
     #[arg(long, default_value_t = 32)]
     pub tile: u32,
+    /// Instructions of the lane kernels: `auto` (AVX2 where the CPU has it) or `baseline`
+    /// (SSE2 on x86-64). The image has the same bits either way; `--stats` says which ran.
+    #[arg(long, value_enum, default_value_t = Simd::Auto)]
+    pub simd: Simd,
     #[command(flatten)]
     pub spectral_exr: super::spectral_exr::SpectralExrArgs,
 }
@@ -213,6 +217,7 @@ fn render_scene(
         }
     };
     let threads = super::threads(a.threads);
+    prism::simd::set_baseline_only(a.simd == Simd::Baseline);
     let opts = RenderOptions { threads, tile: a.tile, progress: Some(&progress) };
     let out = render::render_with_bins(sc, &opts, bins)?;
     if let Some(b) = &bar {
@@ -316,4 +321,13 @@ fn dim_warning(
             sc.source
         );
     }
+}
+
+/// `--simd`: which copies of the lane kernels run ([`prism::simd`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Simd {
+    /// The widest this CPU has (AVX2 on most x86-64 CPUs).
+    Auto,
+    /// The target's baseline (SSE2 on x86-64), for comparison.
+    Baseline,
 }

@@ -8,7 +8,7 @@
 //! direction as glam's `DMat4::transform_vector3` forms it. The scalar code's early returns
 //! become lane masks, so a lane's `t` and verdict carry the scalar answer's bits (tests below).
 //! The loop over lanes is compiled for the SSE2 baseline and, where the CPU has it (checked at
-//! run time), for AVX2 (no FMA: fused products would round differently).
+//! run time, [`crate::simd`]), for AVX2 (no FMA: fused products would round differently).
 
 use glam::{DMat4, DVec3};
 
@@ -158,8 +158,8 @@ pub(super) fn closest(
     t_max: &mut [f32; LANES],
 ) -> [Option<(f64, usize, DVec3)>; LANES] {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked above), all `closest_avx2` requires.
+    if crate::simd::avx2() {
+        // SAFETY: `simd::avx2` holds only where the CPU has AVX2, all `closest_avx2` requires.
         return unsafe { closest_avx2(shapes, origins, d, t_min, t_max) };
     }
     closest_lanes(shapes, origins, d, t_min, t_max)

@@ -155,6 +155,7 @@ pub fn render_with_bins(
         spp: scene.settings.spp,
         spectral_mode: scene.settings.spectral.describe(),
         tables_loaded: scene.tables_loaded.clone(),
+        simd: crate::simd::level().name().into(),
         ..Default::default()
     };
 

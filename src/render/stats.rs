@@ -114,6 +114,8 @@ pub struct Stats {
     pub back_facing_hits: u64,
     /// Texture lookups and precomputation.
     pub texture: TextureStats,
+    /// The instructions the lane kernels ran with ([`crate::simd::Level::name`]).
+    pub simd: String,
 }
 
 /// Counters one worker accumulates (merged with `+=`).

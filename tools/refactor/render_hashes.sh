@@ -9,4 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 # include_bsdfs.xml is a fragment that gaussian_include.xml <include>s, not a scene
 scenes=(scenes/*.toml $(ls tests/fixtures/mitsuba/*.xml | grep -v include_bsdfs) tests/fixtures/mitsuba/*.toml)
-cargo run --quiet --release --example render_hashes -- "${scenes[@]}" > "${1:-/dev/stdout}"
+# SIMD=baseline renders with the lane kernels' baseline copies (the same lines are expected)
+flags=()
+[ "${SIMD:-}" = baseline ] && flags+=(--simd-baseline)
+cargo run --quiet --release --example render_hashes -- "${flags[@]}" "${scenes[@]}" > "${1:-/dev/stdout}"

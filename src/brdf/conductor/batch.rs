@@ -10,7 +10,7 @@
 //!   where any lane lies outside the range where the plain root is exact (see
 //!   `sum_of_squares_root`) is computed again wavelength by wavelength with the scalar reference;
 //! * on x86-64 the loop is compiled twice, for the SSE2 baseline and for AVX2 (4 f64 lanes), and
-//!   the AVX2 copy runs where the CPU has it (`is_x86_feature_detected!`). Neither uses FMA:
+//!   the AVX2 copy runs where the CPU has it ([`crate::simd`]). Neither uses FMA:
 //!   every operation is the correctly rounded IEEE one of the scalar code, in the same order, so
 //!   both copies give the scalar reference's bits (tests below).
 
@@ -87,8 +87,8 @@ impl Nk1nm {
     /// [`fill`] with the widest instructions this CPU has.
     fn fill_best(&self, c: f64, out: &mut [f64]) -> u32 {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked above), all `fill_avx2` requires.
+        if crate::simd::avx2() {
+            // SAFETY: `simd::avx2` holds only where the CPU has AVX2, all `fill_avx2` requires.
             return unsafe { self.fill_avx2(c, out) };
         }
         fill(c, self, out)
