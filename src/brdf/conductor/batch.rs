@@ -232,5 +232,14 @@ mod tests {
         tiny.eval(1.0, &mut o2);
         assert_eq!(o2[0].to_bits(), conductor_f64(1.0, 1e-160, 1e-160).to_bits());
         assert_eq!(o2[1].to_bits(), conductor_f64(1.0, 0.3, 3.0).to_bits());
+        // |η| = 2^256 is not scaled, and p = 2nk = 2^513 squares to infinity: only the
+        // reference's `hypot` gets R right there
+        let huge = Nk1nm::new(vec![(2f64.powi(256), 2f64.powi(256)), (0.3, 3.0)]);
+        let mut o3 = vec![0.0; 2];
+        assert_eq!(huge.fill_baseline(0.5, &mut o3.clone()), 1, "p above 2^500");
+        huge.eval(0.5, &mut o3);
+        let want = conductor_f64(0.5, 2f64.powi(256), 2f64.powi(256));
+        assert!(want > 0.99, "R of a huge |η| is about 1, got {want}");
+        assert_eq!(o3[0].to_bits(), want.to_bits());
     }
 }
