@@ -122,22 +122,28 @@ fn flat_lanes(o: DVec3, l: &Lanes, t: &mut F, ok: &mut [bool; LANES], on: impl F
     }
 }
 
+/// A packet's query: the analytic shapes, the shared ray origin in each one's object space
+/// (`origins[k]` for `shapes[k]`), and per lane the world-space direction and `t_min`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Query<'a> {
+    pub shapes: &'a [(u32, AnalyticShape)],
+    pub origins: &'a [DVec3],
+    pub d: [[f32; 3]; LANES],
+    pub t_min: [f32; LANES],
+}
+
+/// Per lane, the closest root, the index of its shape and its object-space direction.
+pub(super) type Closest = [Option<(f64, usize, DVec3)>; LANES];
+
 /// [`intersect_lanes`] for every lane of several shapes in turn, as the scalar search does:
-/// shape by shape, each lane's range shrinking to just above its closest root so far
-/// (`(t as f32).next_up()`), a later shape winning only when strictly closer. Returns per lane
-/// the closest root, the index of its shape in `shapes` and its object-space direction
-/// (`origins[k]`: the shared origin in shape `k`'s object space).
+/// shape by shape, each lane's range (`t_max`, shrunk in place) shrinking to just above its
+/// closest root so far (`(t as f32).next_up()`), a later shape winning only when strictly
+/// closer.
 #[inline(always)]
-fn closest_lanes(
-    shapes: &[(u32, AnalyticShape)],
-    origins: &[DVec3],
-    d: &[[f32; 3]; LANES],
-    t_min: &[f32; LANES],
-    t_max: &mut [f32; LANES],
-) -> [Option<(f64, usize, DVec3)>; LANES] {
-    let mut best: [Option<(f64, usize, DVec3)>; LANES] = [None; LANES];
-    for (k, ((_, s), o)) in shapes.iter().zip(origins).enumerate() {
-        let lanes = Lanes::new(s.to_world().inverse_matrix(), d, t_min, t_max);
+fn closest_lanes(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
+    let mut best: Closest = [None; LANES];
+    for (k, ((_, s), o)) in q.shapes.iter().zip(q.origins).enumerate() {
+        let lanes = Lanes::new(s.to_world().inverse_matrix(), &q.d, &q.t_min, t_max);
         let (t, ok) = intersect_lanes(s.kind, *o, &lanes);
         for i in 0..LANES {
             if ok[i] && best[i].is_none_or(|(bt, ..)| t[i] < bt) {
@@ -150,32 +156,20 @@ fn closest_lanes(
 }
 
 /// [`closest_lanes`] with the widest instructions this CPU has.
-pub(super) fn closest(
-    shapes: &[(u32, AnalyticShape)],
-    origins: &[DVec3],
-    d: &[[f32; 3]; LANES],
-    t_min: &[f32; LANES],
-    t_max: &mut [f32; LANES],
-) -> [Option<(f64, usize, DVec3)>; LANES] {
+pub(super) fn closest(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
     #[cfg(target_arch = "x86_64")]
     if crate::simd::avx2() {
         // SAFETY: `simd::avx2` holds only where the CPU has AVX2, all `closest_avx2` requires.
-        return unsafe { closest_avx2(shapes, origins, d, t_min, t_max) };
+        return unsafe { closest_avx2(q, t_max) };
     }
-    closest_lanes(shapes, origins, d, t_min, t_max)
+    closest_lanes(q, t_max)
 }
 
 /// [`closest_lanes`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn closest_avx2(
-    shapes: &[(u32, AnalyticShape)],
-    origins: &[DVec3],
-    d: &[[f32; 3]; LANES],
-    t_min: &[f32; LANES],
-    t_max: &mut [f32; LANES],
-) -> [Option<(f64, usize, DVec3)>; LANES] {
-    closest_lanes(shapes, origins, d, t_min, t_max)
+fn closest_avx2(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
+    closest_lanes(q, t_max)
 }
 
 #[cfg(test)]
@@ -254,11 +248,11 @@ mod tests {
             for dl in d.iter_mut() {
                 *dl = [u() as f32, u() as f32, -1.0];
             }
-            let t_min = [0.0, -1.0, 0.0, 2.5];
+            let q = Query { shapes: &shapes, origins: &origins, d, t_min: [0.0, -1.0, 0.0, 2.5] };
             let mut tm_a = [f32::INFINITY, 3.0, f32::INFINITY, 2.6];
             let mut tm_b = tm_a;
-            let a = closest_lanes(&shapes, &origins, &d, &t_min, &mut tm_a);
-            let b = closest(&shapes, &origins, &d, &t_min, &mut tm_b);
+            let a = closest_lanes(&q, &mut tm_a);
+            let b = closest(&q, &mut tm_b);
             assert_eq!(a, b);
             assert_eq!(tm_a, tm_b);
         }

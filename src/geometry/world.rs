@@ -181,10 +181,14 @@ impl World {
         }
         // idle lanes repeat the last ray; their answers are dropped
         let lane = |i: usize| &rays[i.min(rays.len() - 1)];
-        let d = std::array::from_fn(|i| lane(i).d.to_array());
-        let t_min = std::array::from_fn(|i| lane(i).t_min);
+        let q = packet::Query {
+            shapes: &self.analytic,
+            origins: &origin.objects,
+            d: std::array::from_fn(|i| lane(i).d.to_array()),
+            t_min: std::array::from_fn(|i| lane(i).t_min),
+        };
         let mut t_max = std::array::from_fn(|i| lane(i).t_max);
-        let best = packet::closest(&self.analytic, &origin.objects, &d, &t_min, &mut t_max);
+        let best = packet::closest(&q, &mut t_max);
         for (i, (o, ray)) in out.iter_mut().zip(rays).enumerate() {
             *o = self.closest_hit(ray, t_max[i], best[i].map(|(t, k, d)| (t, k, origin.objects[k], d)));
         }
