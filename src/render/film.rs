@@ -95,37 +95,38 @@ pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResu
             // when spp is not a multiple of four): their closest hits are solved together
             // (`Context::camera_hits`), then each is shaded alone. Each pixel still sums its
             // samples in order from zero, so the film has the bits of one sample at a time.
+            // (pixel index, sample) and the sample's ray, per lane
             let mut packet: Vec<(usize, CameraSample)> = Vec::with_capacity(LANES);
-            let mut rays = [Ray::new(glam::Vec3::ZERO, glam::Vec3::Z); LANES];
+            let mut rays: Vec<Ray> = Vec::with_capacity(LANES);
             let mut hits: [Option<Hit>; LANES] = [None; LANES];
-            let mut flush =
-                |packet: &mut Vec<(usize, CameraSample)>, xyz: &mut [DVec3], alpha: &mut [f64]| {
-                    let n = packet.len();
-                    for (r, (_, cs)) in rays.iter_mut().zip(packet.iter()) {
-                        *r = cs.ray;
-                    }
-                    ctx.camera_hits(&rays[..n], &mut hits[..n]);
-                    for ((i, cs), hit) in packet.drain(..).zip(hits.iter_mut()) {
-                        let smp = ctx.sample_hit(&cs, hit.take(), &mut scratch, &mut counters);
-                        xyz[i] += smp.xyz;
-                        alpha[i] += smp.coverage;
-                    }
-                };
+            let mut flush = |packet: &mut Vec<(usize, CameraSample)>,
+                             rays: &mut Vec<Ray>,
+                             xyz: &mut [DVec3],
+                             alpha: &mut [f64]| {
+                ctx.camera_hits(rays, &mut hits[..rays.len()]);
+                for ((i, cs), hit) in packet.drain(..).zip(hits.iter_mut()) {
+                    let smp = ctx.sample_hit(&cs, hit.take(), &mut scratch, &mut counters);
+                    xyz[i] += smp.xyz;
+                    alpha[i] += smp.coverage;
+                }
+                rays.clear();
+            };
             for y in 0..h {
                 for x in 0..w {
                     let (px, py) = (x0 + x, y0 + y);
                     let i = (y * w + x) as usize;
                     let pat = ctx.pixel_pattern(px, py);
                     for s in 0..spp {
-                        let (film, ray, key) = ctx.camera_ray(&pat, px, py, s);
-                        packet.push((i, CameraSample { film, ray, key, s }));
+                        let cs = ctx.camera_ray(&pat, px, py, s);
+                        rays.push(cs.ray);
+                        packet.push((i, cs));
                         if packet.len() == LANES {
-                            flush(&mut packet, &mut xyz, &mut alpha);
+                            flush(&mut packet, &mut rays, &mut xyz, &mut alpha);
                         }
                     }
                 }
             }
-            flush(&mut packet, &mut xyz, &mut alpha);
+            flush(&mut packet, &mut rays, &mut xyz, &mut alpha);
             for i in 0..n {
                 xyz[i] /= spp as f64;
                 alpha[i] /= spp as f64;

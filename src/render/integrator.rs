@@ -31,8 +31,8 @@ use crate::geometry::{Frame, Hit, Ray, World};
 use crate::plan::Plan;
 use crate::scene::{Filter, LightSample, Scene};
 
-/// A camera sample before its ray is traced: film position, ray, pixel key and sample index
-/// (what [`Context::camera_ray`] gives for sample `s`).
+/// A camera sample before its ray is traced ([`Context::camera_ray`]): film position, ray,
+/// pixel key and sample index.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct CameraSample {
     pub film: (f64, f64),
@@ -290,12 +290,12 @@ impl<'a> Context<'a> {
     /// The camera ray of sample `s` of pixel (px, py) (whose pattern is `pat`) and its film
     /// position.
     #[inline(always)]
-    pub(super) fn camera_ray(&self, pat: &PixelPattern, px: u32, py: u32, s: u32) -> ((f64, f64), Ray, u64) {
+    pub(super) fn camera_ray(&self, pat: &PixelPattern, px: u32, py: u32, s: u32) -> CameraSample {
         let key = self.pixel_key(px, py);
         let (jx, jy) = pat.position(s);
         let film = (px as f64 + jx, py as f64 + jy);
         let (o, d) = self.rays.ray(film.0, film.1);
-        (film, Ray::new(o.as_vec3(), d.as_vec3()), key)
+        CameraSample { film, ray: Ray::new(o.as_vec3(), d.as_vec3()), key, s }
     }
 
     /// The camera hit with normals on the viewer's side; `Err(())` for a covered but unseen
@@ -344,9 +344,9 @@ impl<'a> Context<'a> {
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> SampleValue {
-        let (film, ray, key) = self.camera_ray(pat, px, py, s);
-        let hit = self.world.intersect_from(&ray, &self.camera_origin);
-        self.sample_hit(&CameraSample { film, ray, key, s }, hit, scratch, counters)
+        let cs = self.camera_ray(pat, px, py, s);
+        let hit = self.world.intersect_from(&cs.ray, &self.camera_origin);
+        self.sample_hit(&cs, hit, scratch, counters)
     }
 
     /// The closest hits of up to four camera rays (`out[i]` for `rays[i]`), solved together
@@ -439,7 +439,7 @@ impl<'a> Context<'a> {
     /// misses.
     pub fn spectral_radiance(&self, px: u32, py: u32, s: u32, lambda: &[f32]) -> Option<Vec<f64>> {
         let mut counters = Counters::default();
-        let (_, ray, _) = self.camera_ray(&self.pixel_pattern(px, py), px, py, s);
+        let ray = self.camera_ray(&self.pixel_pattern(px, py), px, py, s).ray;
         let mut out = vec![0.0; lambda.len()];
         let (hit, wo) = match self.visible_hit(&ray)? {
             Err(()) => return Some(out),

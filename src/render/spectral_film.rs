@@ -160,7 +160,8 @@ fn sample_bins(
     st: &mut SampleState,
     out: &mut [f64],
 ) {
-    let (_, ray, key) = ctx.camera_ray(&ctx.pixel_pattern(px, py), px, py, s);
+    let super::integrator::CameraSample { ray, key, .. } =
+        ctx.camera_ray(&ctx.pixel_pattern(px, py), px, py, s);
     let Some(Ok((hit, wo))) = ctx.visible_hit(&ray) else { return };
     debug_assert!(matches!(ctx.surface(hit.object as usize), Surface::Phong));
     let sc = ctx.scene;
