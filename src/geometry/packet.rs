@@ -8,7 +8,10 @@
 //! direction as glam's `DMat4::transform_vector3` forms it. The scalar code's early returns
 //! become lane masks, so a lane's `t` and verdict carry the scalar answer's bits (tests below).
 //! The loop over lanes is compiled for the SSE2 baseline and, where the CPU has it (checked at
-//! run time, [`crate::simd`]), for AVX2 (no FMA: fused products would round differently).
+//! run time, [`crate::simd`]), for AVX2 (no FMA: fused products would round differently). The
+//! kernels are written element by element, which LLVM's SLP vectorizer packs two f64 lanes to
+//! an instruction in both copies (its default limit is 128-bit vectors); the gain is that the
+//! lanes' square roots and divisions overlap instead of forming one dependent chain.
 
 use glam::{DMat4, DVec3};
 
