@@ -14,7 +14,7 @@
 //!   every operation is the correctly rounded IEEE one of the scalar code, in the same order, so
 //!   both copies give the scalar reference's bits (tests below).
 
-use super::{clamp_cos, conductor_f64, reflectances, t1_f64};
+use super::{PLAIN_ROOT_HI, PLAIN_ROOT_LO, SCALE_ABOVE_F64, clamp_cos, conductor_f64, reflectances, t1_f64};
 
 /// Per-wavelength inputs of [`Nk1nm::eval`], formed once per material.
 #[derive(Clone, Debug)]
@@ -39,17 +39,11 @@ fn is_vacuum((n, k): (f64, f64)) -> bool {
     k == 0.0 && n.abs() == 1.0
 }
 
-/// Where `sum_of_squares_root` takes the plain root (`2⁻⁵⁰⁰ < max(|x|, |y|) < 2⁵⁰⁰`).
-const LO: f64 = 3.054_936_363_499_605e-151;
-const HI: f64 = 3.273_390_607_896_142e150;
-
 impl Nk1nm {
     /// The inputs for the (n, k) pairs `nk`, one per wavelength.
     pub(super) fn new(nk: Vec<(f64, f64)>) -> Nk1nm {
-        let inv_s: Vec<f64> = nk
-            .iter()
-            .map(|&(n, k)| inv_scale!(n.abs().max(k.abs()), f64, 1.157_920_892_373_162e77))
-            .collect();
+        let inv_s: Vec<f64> =
+            nk.iter().map(|&(n, k)| inv_scale!(n.abs().max(k.abs()), f64, SCALE_ABOVE_F64)).collect();
         Nk1nm {
             n: nk.iter().zip(&inv_s).map(|(&(n, _), &s)| n * s).collect(),
             k: nk.iter().zip(&inv_s).map(|(&(_, k), &s)| k * s).collect(),
@@ -121,7 +115,7 @@ fn fill(c: f64, t: &Nk1nm, out: &mut [f64]) -> u32 {
         let t1 = t1_f64(n, k, c, s);
         let p = 2.0 * (n * k).abs();
         let m = t1.abs().max(p.abs());
-        outside += checked[i] & u32::from(!(m > LO && m < HI));
+        outside += checked[i] & u32::from(!(m > PLAIN_ROOT_LO && m < PLAIN_ROOT_HI));
         let h = (t1 * t1 + p * p).sqrt();
         let (rs, rp) = reflectances(c, c * s, s, t1, h, p);
         out[i] = 0.5 * (rs + rp);

@@ -184,7 +184,7 @@ pub fn conductor_polarized_f64(cos_theta: f64, n: f64, k: f64) -> Polarized<f64>
         return Polarized { rs: 0.0, rp: 0.0 };
     }
     // scale huge |η| by a power of two so that no square overflows
-    let inv_s = inv_scale!(n.abs().max(k.abs()), f64, 1.157_920_892_373_162e77); // 2^256
+    let inv_s = inv_scale!(n.abs().max(k.abs()), f64, SCALE_ABOVE_F64);
     let (n, k, cs) = (n * inv_s, k * inv_s, c * inv_s);
     let t1 = t1_f64(n, k, c, inv_s);
     let p = 2.0 * (n * k).abs();
@@ -200,11 +200,16 @@ pub fn conductor_polarized_f64(cos_theta: f64, n: f64, k: f64) -> Polarized<f64>
 /// per node and nanometre, and glibc's `hypot` was a third of its time.
 #[inline(always)]
 fn sum_of_squares_root(x: f64, y: f64) -> f64 {
-    const LO: f64 = 3.054_936_363_499_605e-151; // 2^-500
-    const HI: f64 = 3.273_390_607_896_142e150; // 2^500
     let m = x.abs().max(y.abs());
-    if m > LO && m < HI { (x * x + y * y).sqrt() } else { x.hypot(y) }
+    if m > PLAIN_ROOT_LO && m < PLAIN_ROOT_HI { (x * x + y * y).sqrt() } else { x.hypot(y) }
 }
+
+/// The f64 reference scales |η| beyond this (2²⁵⁶) by a power of two, so no square overflows.
+const SCALE_ABOVE_F64: f64 = 1.157_920_892_373_162e77;
+
+/// [`sum_of_squares_root`] takes the plain root for `PLAIN_ROOT_LO < max(|x|, |y|) < PLAIN_ROOT_HI`.
+const PLAIN_ROOT_LO: f64 = 3.054_936_363_499_605e-151; // 2^-500
+const PLAIN_ROOT_HI: f64 = 3.273_390_607_896_142e150; // 2^500
 
 /// Unpolarised R, f64 reference.
 pub fn conductor_f64(cos_theta: f64, n: f64, k: f64) -> f64 {
