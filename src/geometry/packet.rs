@@ -181,15 +181,8 @@ mod tests {
 
     use super::*;
     use crate::geometry::ray::Ray;
+    use crate::geometry::shape::tests::unit_stream as stream;
     use crate::geometry::transform::Transform;
-
-    fn stream(seed: u64) -> impl FnMut() -> f64 {
-        let mut k = seed;
-        move || {
-            k = k.wrapping_add(1);
-            2.0 * crate::render::sampler::uniform(seed, k, 0, 0) - 1.0
-        }
-    }
 
     /// Each lane's verdict and root (the baseline copy) have the bits of the scalar
     /// `intersect_object`, for every kind, for rays toward random points around the shape and

@@ -308,15 +308,16 @@ fn onb64(n: DVec3) -> (DVec3, DVec3) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     fn ray(o: [f32; 3], d: [f32; 3]) -> Ray {
         Ray::new(Vec3::from(o), Vec3::from(d))
     }
 
-    /// A deterministic stream of floats in [−1, 1) for the ray sweeps below.
-    fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
+    /// A deterministic stream of floats in [−1, 1) for the ray sweeps below (and those of
+    /// `geometry::packet`).
+    pub(in crate::geometry) fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
         let mut k = seed;
         move || {
             k = k.wrapping_add(1);
