@@ -195,10 +195,14 @@ material = "m"
     assert!(out.stats.skipped.shadow_rays > 0);
     // force every shadow ray: same bits
     let world = render::world::build(&sc).unwrap();
+    assert!(plan.occluders.iter().flatten().any(Option::is_some), "{:?}", plan.occluders);
+    assert!(out.stats.skipped.shadow_tests > 0);
+    // force every shadow ray, each tested against every object: same bits
     let mut forced = plan.clone();
     for row in &mut forced.shadows {
         row.iter_mut().for_each(|b| *b = true);
     }
+    forced.occluders.iter_mut().for_each(|r| r.iter_mut().for_each(|o| *o = None));
     let ctx = render::integrator::Context::new(&sc, &world, &forced).unwrap();
     let mut scratch = ctx.scratch();
     let mut c = Default::default();
@@ -313,7 +317,7 @@ impl Lcg {
 #[test]
 fn shadow_rule_is_conservative_on_random_scenes() {
     let mut rng = Lcg(12345);
-    let mut skipped_total = 0;
+    let (mut skipped_total, mut left_out_tests) = (0, 0);
     for case in 0..24 {
         let mut t = String::from(
             "[camera]\nposition = [0, 4, 12]\nlook_at = [0, 1, 0]\nresolution = [40, 30]\n[render]\nspectral = \"grid:20\"\n[materials.m]\nmodel = \"lambert\"\n[[objects]]\nshape = \"plane\"\nmaterial = \"m\"\n",
@@ -352,8 +356,10 @@ fn shadow_rule_is_conservative_on_random_scenes() {
         skipped_total += plan.shadows.iter().flatten().filter(|b| !**b).count();
         let out = render(&sc);
         let world = render::world::build(&sc).unwrap();
+        left_out_tests += shadow_rays_miss_what_the_plan_leaves_out(&sc, &plan, &world);
         let mut forced = plan.clone();
         forced.shadows.iter_mut().for_each(|r| r.iter_mut().for_each(|b| *b = true));
+        forced.occluders.iter_mut().for_each(|r| r.iter_mut().for_each(|o| *o = None));
         let ctx = render::integrator::Context::new(&sc, &world, &forced).unwrap();
         let (mut scratch, mut c) = (ctx.scratch(), Default::default());
         for y in 0..30 {
@@ -363,8 +369,58 @@ fn shadow_rule_is_conservative_on_random_scenes() {
             }
         }
     }
-    println!("random scenes: {skipped_total} (object, light) pairs skipped");
+    println!(
+        "random scenes: {skipped_total} (object, light) pairs skipped, {left_out_tests} left-out tests checked"
+    );
     assert!(skipped_total > 20);
+    assert!(left_out_tests > 10_000, "{left_out_tests}");
+}
+
+/// The oracle of the plan's occluder lists, by brute force: from every camera hit (four
+/// positions per pixel), each shadow ray toward a point light whose pair has a list, built as
+/// the renderer builds it, misses every object left out of the list, each tested alone. Returns
+/// the number of (ray, left-out object) tests.
+fn shadow_rays_miss_what_the_plan_leaves_out(
+    sc: &Scene,
+    plan: &Plan,
+    world: &prism::geometry::World,
+) -> usize {
+    let rays = sc.camera.rays();
+    let mut tests = 0;
+    for y in 0..sc.camera.height {
+        for x in 0..sc.camera.width {
+            for (jx, jy) in [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)] {
+                let (o, d) = rays.ray(x as f64 + jx, y as f64 + jy);
+                let ray = prism::geometry::Ray::new(o.as_vec3(), d.as_vec3());
+                let Some(mut hit) = world.intersect(&ray) else { continue };
+                if hit.ng.dot(-ray.d) <= 0.0 {
+                    hit.ng = -hit.ng;
+                }
+                let a = hit.object as usize;
+                for (l, light) in sc.lights.iter().enumerate() {
+                    let (Some(list), scene::ShadowSource::Point(p)) =
+                        (&plan.occluders[a][l], light.shadow_source())
+                    else {
+                        continue;
+                    };
+                    let p = p.as_vec3();
+                    if hit.ng.dot(p - hit.p) <= 0.0 {
+                        continue;
+                    }
+                    let shadow = hit.spawn_ray_to(p);
+                    for b in (0..sc.objects.len() as u32).filter(|b| !list.contains(b)) {
+                        let alone = world.occluders(Some(&[b]));
+                        assert!(
+                            !world.occluded_among(&shadow, &alone),
+                            "object {b} blocks a ray from object {a} to light {l} but is left out of {list:?}"
+                        );
+                        tests += 1;
+                    }
+                }
+            }
+        }
+    }
+    tests
 }
 
 #[test]

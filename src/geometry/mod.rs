@@ -56,7 +56,7 @@ pub use terminator::hanika_shadow_origin;
 pub use tessellate::{icosphere, uv_sphere};
 pub use transform::Transform;
 pub use triangle::{TriangleHit, WatertightRay, hit_point, intersect as intersect_triangle};
-pub use world::{Shape, SharedOrigin, World, WorldStats};
+pub use world::{Occluders, Shape, SharedOrigin, World, WorldStats};
 
 /// Read a mesh by its extension (`.obj` or `.ply`, any case).
 pub fn load_mesh(path: &std::path::Path) -> crate::Result<TriangleMesh> {

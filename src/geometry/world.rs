@@ -24,6 +24,22 @@ pub struct SharedOrigin {
     objects: Vec<DVec3>,
 }
 
+/// The objects one kind of shadow query is tested against ([`World::occluders`]): analytic
+/// shapes by their slot, and the BVH or not.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Occluders {
+    analytic: Vec<u32>,
+    bvh: bool,
+    left_out: u32,
+}
+
+impl Occluders {
+    /// Analytic shapes a query against this set does not test.
+    pub fn left_out(&self) -> u32 {
+        self.left_out
+    }
+}
+
 /// One object of the scene.
 #[derive(Clone, Debug)]
 #[non_exhaustive]
@@ -242,6 +258,28 @@ impl World {
         }
         self.analytic.iter().any(|(_, s)| s.intersect_t(ray).is_some())
             || self.bvh.as_ref().is_some_and(|b| b.occluded(ray))
+    }
+
+    /// The shadow-query set of `objects` (`None`: every object): its analytic shapes, and the
+    /// BVH when one of them is a mesh (the BVH is tested whole).
+    pub fn occluders(&self, objects: Option<&[u32]>) -> Occluders {
+        let has = |o: u32| objects.is_none_or(|objs| objs.contains(&o));
+        let analytic: Vec<u32> =
+            (0..self.analytic.len() as u32).filter(|&k| has(self.analytic[k as usize].0)).collect();
+        let meshes = self.shapes.iter().enumerate().filter(|(_, s)| matches!(s, Shape::Mesh(_)));
+        let bvh = self.bvh.is_some() && meshes.into_iter().any(|(o, _)| has(o as u32));
+        let left_out = (self.analytic.len() - analytic.len()) as u32;
+        Occluders { analytic, bvh, left_out }
+    }
+
+    /// [`World::occluded_ray`] tested against the set `among` alone: the same answer whenever
+    /// the objects left out cannot block `ray` (what `plan::shadows` proves of its lists).
+    pub fn occluded_among(&self, ray: &Ray, among: &Occluders) -> bool {
+        if !ray.is_valid() {
+            return false;
+        }
+        among.analytic.iter().any(|&k| self.analytic[k as usize].1.intersect_t(ray).is_some())
+            || (among.bvh && self.bvh.as_ref().is_some_and(|b| b.occluded(ray)))
     }
 
     /// Shadow query toward the point `to` (a point light): true when something lies strictly

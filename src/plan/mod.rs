@@ -213,6 +213,9 @@ pub struct Plan {
     pub materials: Vec<MaterialPlan>,
     /// `shadows[object][light]`: shadow rays needed (see [`shadows`]).
     pub shadows: Vec<Vec<bool>>,
+    /// `occluders[object][light]`: the objects a traced shadow ray is tested against when the
+    /// rule of [`shadows`] leaves some out (`None`: every object).
+    pub occluders: Vec<Vec<Option<Vec<u32>>>>,
     /// The scene has ambient light.
     pub ambient_light: bool,
     /// The scene has meshes (a BVH is built).
@@ -277,6 +280,11 @@ impl Plan {
             .zip(&brdfs)
             .map(|(m, b)| material_plan(scene, m, b.as_ref(), mode, &mut sweep_evals))
             .collect();
+        let shadow_rays = if scene.settings.shadows {
+            shadows::shadow_rays(scene)
+        } else {
+            shadows::ShadowRays::none(scene.objects.len(), scene.lights.len())
+        };
         let mut plan = Plan {
             source: scene.source.clone(),
             mode,
@@ -284,11 +292,8 @@ impl Plan {
             shapes,
             light_shape,
             materials,
-            shadows: if scene.settings.shadows {
-                shadows::shadow_rays_needed(scene)
-            } else {
-                vec![vec![false; scene.lights.len()]; scene.objects.len()]
-            },
+            shadows: shadow_rays.needed,
+            occluders: shadow_rays.occluders,
             ambient_light: scene.ambient.is_some(),
             bvh: scene.objects.iter().any(|o| {
                 matches!(o.shape, ShapeDesc::MeshFile { .. } | ShapeDesc::Cube)

@@ -38,6 +38,7 @@ pub fn to_json(p: &Plan, with_hash: bool) -> Value {
             "pairs": shadow_pairs,
             "needed": shadow_needed,
             "needed_by_object": p.shadows,
+            "occluders_by_object": p.occluders,
         },
         "ambient_light": p.ambient_light,
         "bvh": p.bvh,
@@ -254,6 +255,11 @@ fn shadows_text(p: &Plan, s: &mut String) {
         let skipped: Vec<usize> = row.iter().enumerate().filter(|(_, b)| !**b).map(|(l, _)| l).collect();
         if !skipped.is_empty() {
             let _ = writeln!(*s, "  object {o}: skipped for lights {skipped:?}");
+        }
+        for (l, occ) in p.occluders[o].iter().enumerate() {
+            if let Some(occ) = occ {
+                let _ = writeln!(*s, "  object {o}, light {l}: tested against objects {occ:?} only");
+            }
         }
     }
 }

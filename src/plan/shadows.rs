@@ -175,28 +175,58 @@ fn may_block(b: Bounds, a: Bounds, light: ShadowSource) -> bool {
     }
 }
 
-/// `needed[object][light]`: whether shadow rays must be traced.
-pub fn shadow_rays_needed(scene: &Scene) -> Vec<Vec<bool>> {
-    let bounds: Vec<(Bounds, bool)> = (0..scene.objects.len()).map(|i| object_bounds(scene, i)).collect();
+/// The shadow rays of a scene: per (object, light) pair whether they are traced, and which
+/// objects they are tested against.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShadowRays {
+    /// `needed[object][light]`: shadow rays must be traced.
+    pub needed: Vec<Vec<bool>>,
+    /// `occluders[object][light]`: the objects a traced shadow ray is tested against, in scene
+    /// order, when the rule leaves some out; `None` tests every object (and is what an untraced
+    /// pair holds, so that forcing `needed` traces a complete test).
+    pub occluders: Vec<Vec<Option<Vec<u32>>>>,
+}
+
+impl ShadowRays {
+    /// No shadow rays at all (shadows off).
+    pub fn none(objects: usize, lights: usize) -> ShadowRays {
+        ShadowRays {
+            needed: vec![vec![false; lights]; objects],
+            occluders: vec![vec![None; lights]; objects],
+        }
+    }
+}
+
+/// Which shadow rays `scene` needs, by the rule of the module doc, and for each traced one the
+/// objects that may block it: object B is left out of A's rays toward L when the same rule
+/// proves that B alone cannot reach any segment from A to L (A itself stays in when it can
+/// shadow itself). Leaving B out changes no answer: a test of B could only miss.
+pub fn shadow_rays(scene: &Scene) -> ShadowRays {
+    let n = scene.objects.len();
+    let bounds: Vec<(Bounds, bool)> = (0..n).map(|i| object_bounds(scene, i)).collect();
     // the surfaces of area lights block shadow rays too (`render::emitter_hits`)
     let emitters: Vec<Bounds> = scene.lights.iter().filter_map(emitter_bounds).collect();
-    let sources: Vec<ShadowSource> = scene.lights.iter().map(|l| l.shadow_source()).collect();
-    (0..scene.objects.len())
-        .map(|a| {
-            scene
-                .lights
-                .iter()
-                .zip(&sources)
-                .map(|(l, &source)| {
-                    // lights with extent: shadow rays are always traced
-                    l.kind.is_sampled()
-                        || bounds[a].1
-                        || (0..bounds.len()).any(|b| b != a && may_block(bounds[b].0, bounds[a].0, source))
-                        || emitters.iter().any(|&e| may_block(e, bounds[a].0, source))
-                })
-                .collect()
-        })
-        .collect()
+    let mut out = ShadowRays::none(n, scene.lights.len());
+    for a in 0..n {
+        for (li, l) in scene.lights.iter().enumerate() {
+            let source = l.shadow_source();
+            // lights with extent: shadow rays are always traced, against everything
+            if l.kind.is_sampled() {
+                out.needed[a][li] = true;
+                continue;
+            }
+            let blockers: Vec<u32> = (0..n)
+                .filter(|&b| if b == a { bounds[a].1 } else { may_block(bounds[b].0, bounds[a].0, source) })
+                .map(|b| b as u32)
+                .collect();
+            let emitter = emitters.iter().any(|&e| may_block(e, bounds[a].0, source));
+            out.needed[a][li] = !blockers.is_empty() || emitter;
+            if out.needed[a][li] && blockers.len() < n {
+                out.occluders[a][li] = Some(blockers);
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

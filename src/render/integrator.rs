@@ -89,6 +89,8 @@ pub struct Context<'a> {
     camera_origin: crate::geometry::SharedOrigin,
     /// Textured materials (empty without textures: no texture work).
     textures: super::texturing::SceneTextures,
+    /// `occluders[object][light]`: what the plan's shadow rays are tested against.
+    occluders: Vec<Vec<crate::geometry::Occluders>>,
 }
 
 impl<'a> Context<'a> {
@@ -110,6 +112,11 @@ impl<'a> Context<'a> {
         let rays = scene.camera.rays();
         let camera_origin = world.shared_origin(scene.camera.position.as_vec3());
         let textures = super::texturing::SceneTextures::new(scene, plan)?;
+        let occluders = plan
+            .occluders
+            .iter()
+            .map(|row| row.iter().map(|o| world.occluders(o.as_deref())).collect())
+            .collect();
         Ok(Context {
             scene,
             world,
@@ -121,6 +128,7 @@ impl<'a> Context<'a> {
             rays,
             camera_origin,
             textures,
+            occluders,
         })
     }
 
@@ -198,8 +206,11 @@ impl<'a> Context<'a> {
             Some(p) => from.spawn_ray_to(p.as_vec3()),
             None => from.spawn_ray(ls.wi.as_vec3()),
         };
-        // the surfaces of area lights are opaque too (`render::emitter_hits`)
-        self.world.occluded_ray(&ray)
+        // only what the plan says may block; the surfaces of area lights are opaque too
+        // (`render::emitter_hits`)
+        let among = &self.occluders[hit.object as usize][li];
+        counters.skipped_shadow_tests += among.left_out() as u64;
+        self.world.occluded_among(&ray, among)
             || super::emitter_hits::emitters_block(self.scene, &self.direct.occluders, &ray)
     }
 

@@ -260,6 +260,7 @@ fn add_counters(stats: &mut Stats, counters: &stats::Counters) {
     stats.skipped.shadow_rays = counters.skipped_shadow_rays;
     stats.skipped.ambient = counters.skipped_ambient;
     stats.skipped.htsg_spike = counters.skipped_spikes;
+    stats.skipped.shadow_tests = counters.skipped_shadow_tests;
     stats.shading = counters.shading;
     stats.camera_hits = counters.camera_hits;
     stats.back_facing_hits = counters.back_facing_hits;

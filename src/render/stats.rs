@@ -33,6 +33,9 @@ pub struct Skipped {
     /// Mirror delta lobes (HTSG's specular spike) that would need a radius: one per (camera
     /// hit on a material with a delta lobe, lit light without a radius).
     pub htsg_spike: u64,
+    /// Analytic shapes left out of traced shadow rays because the plan proves they cannot
+    /// block them: one per (shadow ray, shape not tested).
+    pub shadow_tests: u64,
 }
 
 /// Texture work (all 0 for a scene without textures: `render::texturing`).
@@ -131,6 +134,8 @@ pub struct Counters {
     pub skipped_ambient: u64,
     /// Specular spikes not rendered (lights without a radius).
     pub skipped_spikes: u64,
+    /// Analytic shapes left out of traced shadow rays (`skipped.shadow_tests`).
+    pub skipped_shadow_tests: u64,
     /// Camera samples that hit a surface.
     pub camera_hits: u64,
     /// Camera samples that hit the back of a one-sided surface.
@@ -150,6 +155,7 @@ impl std::ops::AddAssign for Counters {
         self.skipped_shadow_rays += o.skipped_shadow_rays;
         self.skipped_ambient += o.skipped_ambient;
         self.skipped_spikes += o.skipped_spikes;
+        self.skipped_shadow_tests += o.skipped_shadow_tests;
         self.camera_hits += o.camera_hits;
         self.back_facing_hits += o.back_facing_hits;
         self.shading.specular_spikes += o.shading.specular_spikes;
@@ -191,6 +197,7 @@ mod tests {
             "skipped.bvh",
             "skipped.htsg_series",
             "skipped.htsg_spike",
+            "skipped.shadow_tests",
             "degenerate_primitives_skipped",
             "bvh_built",
             "tables_loaded",
