@@ -111,17 +111,23 @@ pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResu
                 }
                 rays.clear();
             };
+            // a pixel's sample positions, drawn a run at a time in SIMD lanes
+            let mut positions = [(0.0, 0.0); 64];
             for y in 0..h {
                 for x in 0..w {
                     let (px, py) = (x0 + x, y0 + y);
                     let i = (y * w + x) as usize;
                     let pat = ctx.pixel_pattern(px, py);
-                    for s in 0..spp {
-                        let cs = ctx.camera_ray(&pat, px, py, s);
-                        rays.push(cs.ray);
-                        packet.push((i, cs));
-                        if packet.len() == LANES {
-                            flush(&mut packet, &mut rays, &mut xyz, &mut alpha);
+                    for s0 in (0..spp).step_by(positions.len()) {
+                        let run = &mut positions[..(spp - s0).min(64) as usize];
+                        pat.positions(s0, run);
+                        for (s, &at) in (s0..).zip(run.iter()) {
+                            let cs = ctx.camera_ray_at(px, py, s, at);
+                            rays.push(cs.ray);
+                            packet.push((i, cs));
+                            if packet.len() == LANES {
+                                flush(&mut packet, &mut rays, &mut xyz, &mut alpha);
+                            }
                         }
                     }
                 }

@@ -302,8 +302,14 @@ impl<'a> Context<'a> {
     /// position.
     #[inline(always)]
     pub(super) fn camera_ray(&self, pat: &PixelPattern, px: u32, py: u32, s: u32) -> CameraSample {
+        self.camera_ray_at(px, py, s, pat.position(s))
+    }
+
+    /// [`Context::camera_ray`] with the sample's position in the pixel, `(jx, jy)`, already
+    /// drawn (the pixel loop draws a pixel's in batches, [`PixelPattern::positions`]).
+    #[inline(always)]
+    pub(super) fn camera_ray_at(&self, px: u32, py: u32, s: u32, (jx, jy): (f64, f64)) -> CameraSample {
         let key = self.pixel_key(px, py);
-        let (jx, jy) = pat.position(s);
         let film = (px as f64 + jx, py as f64 + jy);
         let (o, d) = self.rays.ray(film.0, film.1);
         CameraSample { film, ray: Ray::new(o.as_vec3(), d.as_vec3()), key, s }

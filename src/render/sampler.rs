@@ -205,6 +205,140 @@ impl PixelPattern {
     }
 }
 
+/// Samples per batch of [`PixelPattern::positions`]: eight u32 lanes fill one AVX2 register.
+const BATCH: usize = 8;
+
+impl PixelPattern {
+    /// [`PixelPattern::position`] of samples `first, first + 1, …` into `out`, bit for bit,
+    /// computed [`BATCH`] at a time in SIMD lanes: Kensler's permutations (whose rejection loop
+    /// runs until every lane has its value), the counter hashes and the jittered grid are the
+    /// same operations per lane. Compiled for the SSE2 baseline and, where the CPU has it, AVX2
+    /// ([`crate::simd`]). The samples must be the pattern's: `first + out.len() ≤ n` (a
+    /// permutation's rejection loop need not end for an index outside its range).
+    pub fn positions(&self, first: u32, out: &mut [(f64, f64)]) {
+        if self.n.l <= 1 {
+            out.fill((0.5, 0.5));
+            return;
+        }
+        assert!(first as u64 + out.len() as u64 <= self.n.l as u64, "samples beyond the pattern's");
+        for (c, chunk) in out.chunks_mut(BATCH).enumerate() {
+            let s0 = first + (c * BATCH) as u32;
+            let mut lanes = [(0.0, 0.0); BATCH];
+            #[cfg(target_arch = "x86_64")]
+            if crate::simd::avx2() {
+                // SAFETY: `simd::avx2` holds only where the CPU has AVX2, all `batch_avx2` requires.
+                unsafe { batch_avx2(self, s0, chunk.len(), &mut lanes) };
+                chunk.copy_from_slice(&lanes[..chunk.len()]);
+                continue;
+            }
+            batch(self, s0, chunk.len(), &mut lanes);
+            chunk.copy_from_slice(&lanes[..chunk.len()]);
+        }
+    }
+}
+
+/// [`permute_masked`] of every lane of `i`.
+#[inline(always)]
+fn permute_lanes(i: &mut [u32; BATCH], len: Len, p: u32) {
+    let (l, w) = (len.l, len.w);
+    if l == 1 {
+        *i = [0; BATCH];
+        return;
+    }
+    let mut done = [false; BATCH];
+    loop {
+        for k in 0..BATCH {
+            let mut x = i[k];
+            x ^= p;
+            x = x.wrapping_mul(0xe170893d);
+            x ^= p >> 16;
+            x ^= (x & w) >> 4;
+            x ^= p >> 8;
+            x = x.wrapping_mul(0x0929eb3f);
+            x ^= p >> 23;
+            x ^= (x & w) >> 1;
+            x = x.wrapping_mul(1 | (p >> 27));
+            x = x.wrapping_mul(0x6935fa69);
+            x ^= (x & w) >> 11;
+            x = x.wrapping_mul(0x74dcb303);
+            x ^= (x & w) >> 2;
+            x = x.wrapping_mul(0x9e501cc3);
+            x ^= (x & w) >> 2;
+            x = x.wrapping_mul(0xc860a3df);
+            x &= w;
+            x ^= x >> 5;
+            // a lane keeps its first value below l, as the scalar loop stops there
+            i[k] = if done[k] { i[k] } else { x };
+            done[k] |= x < l;
+        }
+        if done.iter().all(|&d| d) {
+            break;
+        }
+    }
+    if len.pow2_mask != 0 {
+        i.iter_mut().for_each(|x| *x = x.wrapping_add(p) & len.pow2_mask);
+    } else {
+        i.iter_mut().for_each(|x| *x = x.wrapping_add(p) % l);
+    }
+}
+
+/// `x / d` of every lane ([`ExactDivisor::div`]: the exact reciprocal's product when d is a
+/// power of two, else the division; both the correctly rounded quotient).
+#[inline(always)]
+fn div_lanes(x: &mut [f64; BATCH], d: &Len) {
+    if d.pow2_mask != 0 || d.l == 1 {
+        let inv = 1.0 / d.l as f64;
+        x.iter_mut().for_each(|v| *v *= inv);
+    } else {
+        let d = d.l as f64;
+        x.iter_mut().for_each(|v| *v /= d);
+    }
+}
+
+/// Samples `s0 … s0 + count − 1` of `pat` (n > 1, all below n) into the first `count` lanes:
+/// [`PixelPattern::position`] per lane (the other lanes repeat sample `s0`).
+#[inline(always)]
+fn batch(pat: &PixelPattern, s0: u32, count: usize, out: &mut [(f64, f64); BATCH]) {
+    let mut s: [u32; BATCH] = std::array::from_fn(|k| if k < count { s0 + k as u32 } else { s0 });
+    permute_lanes(&mut s, pat.n, pat.keys[0]);
+    let (mut col, mut row) = ([0u32; BATCH], [0u32; BATCH]);
+    for k in 0..BATCH {
+        (col[k], row[k]) = if pat.m_shift != u32::MAX {
+            (s[k] & pat.m.pow2_mask, s[k] >> pat.m_shift)
+        } else {
+            (s[k] % pat.m.l, s[k] / pat.m.l)
+        };
+    }
+    let (mut sx, mut sy) = (col, row);
+    permute_lanes(&mut sx, pat.m, pat.keys[1]);
+    permute_lanes(&mut sy, pat.k, pat.keys[2]);
+    let uniform = |d: u32| -> [f64; BATCH] {
+        std::array::from_fn(|k| {
+            let h = splitmix64(pat.key ^ (((s[k] as u64) << 32) | d as u64));
+            (h >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        })
+    };
+    let (jx, jy) = (uniform(pat.dimension), uniform(pat.dimension + 100));
+    let mut fx: [f64; BATCH] = std::array::from_fn(|k| sy[k] as f64 + jx[k]);
+    let mut fy: [f64; BATCH] = std::array::from_fn(|k| sx[k] as f64 + jy[k]);
+    div_lanes(&mut fx, &pat.k);
+    div_lanes(&mut fy, &pat.m);
+    let mut x: [f64; BATCH] = std::array::from_fn(|k| col[k] as f64 + fx[k]);
+    let mut y: [f64; BATCH] = std::array::from_fn(|k| row[k] as f64 + fy[k]);
+    div_lanes(&mut x, &pat.m);
+    div_lanes(&mut y, &pat.k);
+    for k in 0..BATCH {
+        out[k] = (x[k].min(1.0 - f64::EPSILON), y[k].min(1.0 - f64::EPSILON));
+    }
+}
+
+/// [`batch`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn batch_avx2(pat: &PixelPattern, s0: u32, count: usize, out: &mut [(f64, f64); BATCH]) {
+    batch(pat, s0, count, out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,6 +373,47 @@ mod tests {
             }
         }
         assert_eq!(PixelPattern::new(3, 4, 1, dim::PIXEL).position(0), (0.5, 0.5));
+    }
+
+    /// The lane batches (the baseline copy, and the AVX2 copy where the CPU has it) and
+    /// `positions` over any run of samples have the bits of `position`, for square, non-square,
+    /// power-of-two and prime counts (whose permutations reject and loop per lane).
+    #[test]
+    fn batched_positions_have_the_bits_of_position() {
+        let bits = |p: (f64, f64)| (p.0.to_bits(), p.1.to_bits());
+        for (seed, pixel) in [(0u64, 0u64), (7, 123_456), (u64::MAX, 99)] {
+            for n in [1u32, 2, 3, 4, 5, 7, 8, 12, 16, 17, 31, 64, 100, 257, 1024] {
+                for d in [dim::PIXEL, dim::LIGHT + 3] {
+                    let pat = PixelPattern::new(seed, pixel, n, d);
+                    let want: Vec<_> = (0..n).map(|s| bits(pat.position(s))).collect();
+                    if n > 1 {
+                        for s0 in (0..n).step_by(BATCH) {
+                            let count = (n - s0).min(BATCH as u32) as usize;
+                            let mut lanes = [(0.0, 0.0); BATCH];
+                            batch(&pat, s0, count, &mut lanes);
+                            #[cfg(target_arch = "x86_64")]
+                            if crate::simd::avx2() {
+                                let mut wide = [(0.0, 0.0); BATCH];
+                                // SAFETY: the CPU has AVX2 (checked just above)
+                                unsafe { batch_avx2(&pat, s0, count, &mut wide) };
+                                assert_eq!(lanes.map(bits), wide.map(bits), "avx2 n={n} s0={s0}");
+                            }
+                            for (k, l) in lanes.iter().enumerate().take(count) {
+                                assert_eq!(bits(*l), want[s0 as usize + k], "n={n} s={}", s0 as usize + k);
+                            }
+                        }
+                    }
+                    // runs of any length from any first sample
+                    let runs = [(0, n as usize), (1, 3), (n / 2, (n - n / 2) as usize), (n - 1, 1)];
+                    for (first, len) in runs.into_iter().filter(|&(f, l)| f as usize + l <= n as usize) {
+                        let mut out = vec![(0.0, 0.0); len];
+                        pat.positions(first, &mut out);
+                        let got: Vec<_> = out.into_iter().map(bits).collect();
+                        assert_eq!(got, want[first as usize..first as usize + len], "n={n} first={first}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
