@@ -123,13 +123,23 @@ impl Estimator {
     }
 
     /// Whether the estimator draws wavelengths per sample.
+    #[inline]
     pub fn is_monte_carlo(&self) -> bool {
         matches!(self, Estimator::PerWavelength(PerWavelength { rules: LambdaRules::MonteCarlo { .. }, .. }))
     }
 
     /// The wavelengths of sample `s` of the pixel keyed `key`: one CDF-space point per cell of
     /// width 1/(N·spp) over the pixel's samples (`spectrum::sampling::stratified_u`).
+    #[inline]
     pub fn wavelengths(&self, scene: &Scene, key: u64, s: u32, spp: u32) -> Wavelengths {
+        if !self.is_monte_carlo() {
+            return Wavelengths::Fixed;
+        }
+        self.drawn_wavelengths(scene, key, s, spp)
+    }
+
+    /// [`Estimator::wavelengths`] of a Monte Carlo mode.
+    fn drawn_wavelengths(&self, scene: &Scene, key: u64, s: u32, spp: u32) -> Wavelengths {
         let Estimator::PerWavelength(PerWavelength {
             rules: LambdaRules::MonteCarlo { strategy, n, .. },
             ..
@@ -215,8 +225,21 @@ impl Estimator {
     }
 
     /// The ambient XYZ k_a·L_a of `material` (0, counted as skipped, when there is none).
+    #[inline]
     pub fn ambient(&self, material: usize, wl: &Wavelengths, counters: &mut Counters) -> DVec3 {
         let v = match self {
+            Estimator::Exact(e) => e.pre.ambient[material],
+            _ => self.ambient_per_mode(material, wl),
+        };
+        v.unwrap_or_else(|| {
+            counters.skipped_ambient += 1;
+            DVec3::ZERO
+        })
+    }
+
+    /// [`Estimator::ambient`] of the per-wavelength and rgb modes (`None`: no ambient term).
+    fn ambient_per_mode(&self, material: usize, wl: &Wavelengths) -> Option<DVec3> {
+        match self {
             Estimator::Exact(e) => e.pre.ambient[material],
             Estimator::PerWavelength(p) => match (p.ambient_xyz[material], wl, &p.ambient_spectrum[material])
             {
@@ -225,11 +248,7 @@ impl Estimator {
                 _ => None,
             },
             Estimator::Rgb(rgb) => rgb.ambient(material).map(|a| rgb.to_film(a)),
-        };
-        v.unwrap_or_else(|| {
-            counters.skipped_ambient += 1;
-            DVec3::ZERO
-        })
+        }
     }
 
     /// What building the estimator cost (`precompute.*`), and for rgb the mode line and D65.

@@ -98,8 +98,25 @@ impl SceneTextures {
     }
 
     /// The texture point of `hit` (seen through film position `film`), `None` for an untextured
-    /// material; counted in `texture.lookups` / `texture.instances`.
+    /// material; counted in `texture.lookups` / `texture.instances`. A scene without textures
+    /// answers at the call, with no work.
+    #[inline]
     pub fn point(
+        &self,
+        scene: &Scene,
+        world: &World,
+        hit: &Hit,
+        film: (f64, f64),
+        counters: &mut Counters,
+    ) -> Option<TexturePoint> {
+        if self.materials.is_empty() {
+            return None;
+        }
+        self.textured_point(scene, world, hit, film, counters)
+    }
+
+    /// [`SceneTextures::point`] in a scene with textures.
+    fn textured_point(
         &self,
         scene: &Scene,
         world: &World,
