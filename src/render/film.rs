@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use super::integrator::{CameraSample, Context};
+use super::integrator::{CameraSample, Context, Seen};
 use super::stats::Counters;
 use super::{filter_apron, gaussian_weight};
 use crate::geometry::packet::LANES;
@@ -93,19 +93,26 @@ pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResu
         Filter::Box => {
             // The camera samples go in packets of four, in pixel and sample order (across pixels
             // when spp is not a multiple of four): their closest hits are solved together
-            // (`Context::camera_hits`), then each is shaded alone. Each pixel still sums its
+            // (`Context::camera_hits`), their shading frames made together (`Context::prepare`),
+            // then each is shaded alone. Each pixel still sums its
             // samples in order from zero, so the film has the bits of one sample at a time.
             // (pixel index, sample) and the sample's ray, per lane
             let mut packet: Vec<(usize, CameraSample)> = Vec::with_capacity(LANES);
             let mut rays: Vec<Ray> = Vec::with_capacity(LANES);
             let mut hits: [Option<Hit>; LANES] = [None; LANES];
+            let mut seen: [Seen; LANES] = Default::default();
             let mut flush = |packet: &mut Vec<(usize, CameraSample)>,
                              rays: &mut Vec<Ray>,
                              xyz: &mut [DVec3],
                              alpha: &mut [f64]| {
-                ctx.camera_hits(rays, &mut hits[..rays.len()]);
-                for ((i, cs), hit) in packet.drain(..).zip(hits.iter_mut()) {
-                    let smp = ctx.sample_hit(&cs, hit.take(), &mut scratch, &mut counters);
+                let n = rays.len();
+                ctx.camera_hits(rays, &mut hits[..n]);
+                // every hit's frame first, then the shading, sample by sample
+                for k in 0..n {
+                    seen[k] = ctx.prepare(&rays[k], hits[k].take());
+                }
+                for ((i, cs), seen) in packet.drain(..).zip(seen.iter_mut()) {
+                    let smp = ctx.sample_seen(&cs, std::mem::take(seen), &mut scratch, &mut counters);
                     xyz[i] += smp.xyz;
                     alpha[i] += smp.coverage;
                 }

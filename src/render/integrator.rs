@@ -41,6 +41,23 @@ pub(super) struct CameraSample {
     pub s: u32,
 }
 
+/// A camera ray's closest hit as [`Context::prepare`] leaves it for shading.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Seen {
+    /// The hit's distance (`None`: the ray missed).
+    t: Option<f32>,
+    /// The visible hit; `Err(())` for the unseen back of a one-sided surface.
+    view: Option<Result<View, ()>>,
+}
+
+/// A visible camera hit: normals on the viewer's side, the shading frame, ω_o in it.
+#[derive(Clone, Copy, Debug)]
+struct View {
+    hit: Hit,
+    frame: Frame,
+    wo_l: Vec3,
+}
+
 /// What one sample returns.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SampleValue {
@@ -383,22 +400,51 @@ impl<'a> Context<'a> {
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> SampleValue {
+        let seen = self.prepare(&cs.ray, hit);
+        self.sample_seen(cs, seen, scratch, counters)
+    }
+
+    /// What the shading of camera ray `ray` with closest hit `hit` starts from, before any
+    /// light: the hit with its normals on the viewer's side, the shading frame and ω_o in it.
+    /// A few dependent square roots and divisions per hit, which the pixel loop computes for a
+    /// whole packet before shading its samples one by one, so that the packet's chains overlap.
+    #[inline(always)]
+    pub(super) fn prepare(&self, ray: &Ray, hit: Option<Hit>) -> Seen {
+        let t = hit.as_ref().map(|h| h.t);
+        let view = self.visible(ray, hit).map(|v| {
+            v.map(|(hit, wo)| {
+                let frame = hit.shading_frame();
+                View { hit, frame, wo_l: frame.to_local(wo) }
+            })
+        });
+        Seen { t, view }
+    }
+
+    /// [`Context::sample_hit`] from the camera ray's [`Context::prepare`]d hit.
+    #[inline(always)]
+    pub(super) fn sample_seen(
+        &self,
+        cs: &CameraSample,
+        seen: Seen,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> SampleValue {
         let CameraSample { film, ref ray, key, s } = *cs;
         counters.camera_rays += 1;
         if self.direct.active() {
-            let t = hit.as_ref().map(|h| h.t);
+            let t = seen.t;
             if let Some(xyz) = self.direct.camera(self.scene, ray, t) {
                 return SampleValue { film, xyz, coverage: if t.is_some() { 1.0 } else { 0.0 } };
             }
         }
-        let (hit, wo) = match self.visible(ray, hit) {
+        let View { hit, frame, wo_l } = match seen.view {
             None => return SampleValue { film, xyz: DVec3::ZERO, coverage: 0.0 },
             Some(Err(())) => {
                 counters.camera_hits += 1;
                 counters.back_facing_hits += 1;
                 return SampleValue { film, xyz: DVec3::ZERO, coverage: 1.0 };
             }
-            Some(Ok(h)) => h,
+            Some(Ok(v)) => v,
         };
         counters.camera_hits += 1;
         let object = hit.object as usize;
@@ -410,8 +456,6 @@ impl<'a> Context<'a> {
             let mut xyz = super::shading::shade(self, &hit, scratch, counters);
             if has_delta || self.direct.active() {
                 let wl = est.wavelengths(sc, key, s, self.spp());
-                let frame = hit.shading_frame();
-                let wo_l = frame.to_local(wo);
                 let brdf = self.plan.brdfs[material].as_ref();
                 let pt =
                     super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, brdf, wl: &wl };
@@ -427,8 +471,6 @@ impl<'a> Context<'a> {
             return SampleValue { film, xyz, coverage: 1.0 };
         }
         let wl = est.wavelengths(sc, key, s, self.spp());
-        let frame = hit.shading_frame();
-        let wo_l = frame.to_local(wo);
         let brdf = self.plan.brdfs[material].as_ref();
         let pt = super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, brdf, wl: &wl };
         let mut lit = std::mem::take(&mut scratch.lit);
