@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use super::integrator::{CameraSample, Context, Seen};
+use super::integrator::{CameraSample, Context, LitLight, Seen, Stage};
 use super::stats::Counters;
 use super::{filter_apron, gaussian_weight};
 use crate::geometry::packet::LANES;
@@ -93,26 +93,39 @@ pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResu
         Filter::Box => {
             // The camera samples go in packets of four, in pixel and sample order (across pixels
             // when spp is not a multiple of four): their closest hits are solved together
-            // (`Context::camera_hits`), their shading frames made together (`Context::prepare`),
-            // then each is shaded alone. Each pixel still sums its
+            // (`Context::camera_hits`), then each phase of their shading runs for the whole packet
+            // before the next (`Context::prepare`, `light_phase`, `shade_phase`), so that the
+            // samples' dependency chains overlap. Each pixel still sums its
             // samples in order from zero, so the film has the bits of one sample at a time.
             // (pixel index, sample) and the sample's ray, per lane
             let mut packet: Vec<(usize, CameraSample)> = Vec::with_capacity(LANES);
             let mut rays: Vec<Ray> = Vec::with_capacity(LANES);
             let mut hits: [Option<Hit>; LANES] = [None; LANES];
             let mut seen: [Seen; LANES] = Default::default();
+            let mut stages: [Stage; LANES] = Default::default();
+            let mut lits: [Vec<LitLight>; LANES] = Default::default();
             let mut flush = |packet: &mut Vec<(usize, CameraSample)>,
                              rays: &mut Vec<Ray>,
                              xyz: &mut [DVec3],
                              alpha: &mut [f64]| {
                 let n = rays.len();
                 ctx.camera_hits(rays, &mut hits[..n]);
-                // every hit's frame first, then the shading, sample by sample
+                // phase by phase for the whole packet: every hit's frame, every sample's lights
+                // and shadow rays, then each sample's shading
                 for k in 0..n {
                     seen[k] = ctx.prepare(&rays[k], hits[k].take());
                 }
-                for ((i, cs), seen) in packet.drain(..).zip(seen.iter_mut()) {
-                    let smp = ctx.sample_seen(&cs, std::mem::take(seen), &mut scratch, &mut counters);
+                for k in 0..n {
+                    stages[k] =
+                        ctx.light_phase(&packet[k].1, &seen[k], &mut lits[k], &mut scratch, &mut counters);
+                }
+                for (k, (i, cs)) in packet.drain(..).enumerate() {
+                    let smp = match stages[k] {
+                        Stage::Lit { material } => {
+                            ctx.shade_phase(&cs, &seen[k], material, &lits[k], &mut scratch, &mut counters)
+                        }
+                        Stage::Done(v) => v,
+                    };
                     xyz[i] += smp.xyz;
                     alpha[i] += smp.coverage;
                 }

@@ -50,6 +50,25 @@ pub(super) struct Seen {
     view: Option<Result<View, ()>>,
 }
 
+/// Where a sample stands after [`Context::light_phase`].
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Stage {
+    /// Its value.
+    Done(SampleValue),
+    /// A Phong-shaded hit on `material` whose lit lights are gathered, for
+    /// [`Context::shade_phase`].
+    Lit {
+        /// The hit's material.
+        material: usize,
+    },
+}
+
+impl Default for Stage {
+    fn default() -> Stage {
+        Stage::Done(SampleValue::default())
+    }
+}
+
 /// A visible camera hit: normals on the viewer's side, the shading frame, ω_o in it.
 #[derive(Clone, Copy, Debug)]
 struct View {
@@ -420,7 +439,8 @@ impl<'a> Context<'a> {
         Seen { t, view }
     }
 
-    /// [`Context::sample_hit`] from the camera ray's [`Context::prepare`]d hit.
+    /// [`Context::sample_hit`] from the camera ray's [`Context::prepare`]d hit: its
+    /// [`Context::light_phase`], then (Phong surfaces) its [`Context::shade_phase`].
     #[inline(always)]
     pub(super) fn sample_seen(
         &self,
@@ -429,63 +449,120 @@ impl<'a> Context<'a> {
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> SampleValue {
+        let mut lit = std::mem::take(&mut scratch.lit);
+        let v = match self.light_phase(cs, &seen, &mut lit, scratch, counters) {
+            Stage::Done(v) => v,
+            Stage::Lit { material } => self.shade_phase(cs, &seen, material, &lit, scratch, counters),
+        };
+        scratch.lit = lit;
+        v
+    }
+
+    /// The first part of a sample's shading: a camera ray that sees a light with extent, misses,
+    /// or sees a one-sided back, or a surface shaded flat or Gouraud, is done; a Phong-shaded
+    /// hit gathers the lights that reach it into `lit` (their shadow rays traced) and waits for
+    /// [`Context::shade_phase`]. The pixel loop runs this phase for a whole packet before the
+    /// next, so that the samples' light sampling and shadow rays overlap.
+    #[inline(always)]
+    pub(super) fn light_phase(
+        &self,
+        cs: &CameraSample,
+        seen: &Seen,
+        lit: &mut Vec<LitLight>,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> Stage {
         let CameraSample { film, ref ray, key, s } = *cs;
         counters.camera_rays += 1;
         if self.direct.active() {
             let t = seen.t;
             if let Some(xyz) = self.direct.camera(self.scene, ray, t) {
-                return SampleValue { film, xyz, coverage: if t.is_some() { 1.0 } else { 0.0 } };
+                return Stage::Done(SampleValue { film, xyz, coverage: if t.is_some() { 1.0 } else { 0.0 } });
             }
         }
-        let View { hit, frame, wo_l } = match seen.view {
-            None => return SampleValue { film, xyz: DVec3::ZERO, coverage: 0.0 },
+        let view = match &seen.view {
+            None => return Stage::Done(SampleValue { film, xyz: DVec3::ZERO, coverage: 0.0 }),
             Some(Err(())) => {
                 counters.camera_hits += 1;
                 counters.back_facing_hits += 1;
-                return SampleValue { film, xyz: DVec3::ZERO, coverage: 1.0 };
+                return Stage::Done(SampleValue { film, xyz: DVec3::ZERO, coverage: 1.0 });
             }
             Some(Ok(v)) => v,
         };
         counters.camera_hits += 1;
+        let View { ref hit, ref frame, wo_l } = *view;
         let object = hit.object as usize;
-        let sc = self.scene;
-        let material = sc.objects[object].material;
-        let est = &self.estimator;
-        let has_delta = self.plan.materials[material].delta.is_some();
+        let material = self.scene.objects[object].material;
         if !matches!(self.surfaces[object], Surface::Phong) {
-            let mut xyz = super::shading::shade(self, &hit, scratch, counters);
-            if has_delta || self.direct.active() {
-                let wl = est.wavelengths(sc, key, s, self.spp());
-                let brdf = self.plan.brdfs[material].as_ref();
-                let pt =
-                    super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, brdf, wl: &wl };
-                if has_delta {
-                    let mut lit = std::mem::take(&mut scratch.lit);
-                    self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
-                    xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
-                    scratch.lit = lit;
-                    xyz += self.direct.mirror(self, &pt, scratch, counters);
-                }
-                xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
-            }
-            return SampleValue { film, xyz, coverage: 1.0 };
+            return Stage::Done(self.shade_cached(film, (key, s), view, material, lit, scratch, counters));
         }
+        self.gather_lights(hit, frame, wo_l, true, lit, counters);
+        Stage::Lit { material }
+    }
+
+    /// A flat- or Gouraud-shaded hit (`render::shading`), with what of its material and lights
+    /// is still shaded per pixel: a mirror delta lobe, lights with extent.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_cached(
+        &self,
+        film: (f64, f64),
+        (key, s): (u64, u32),
+        view: &View,
+        material: usize,
+        lit: &mut Vec<LitLight>,
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> SampleValue {
+        let View { ref hit, ref frame, wo_l } = *view;
+        let (sc, est) = (self.scene, &self.estimator);
+        let has_delta = self.plan.materials[material].delta.is_some();
+        let mut xyz = super::shading::shade(self, hit, scratch, counters);
+        if has_delta || self.direct.active() {
+            let wl = est.wavelengths(sc, key, s, self.spp());
+            let brdf = self.plan.brdfs[material].as_ref();
+            let pt = super::direct::ShadingPoint { hit, frame, wo_l, material, brdf, wl: &wl };
+            if has_delta {
+                self.gather_lights(hit, frame, wo_l, true, lit, counters);
+                xyz += self.spikes(material, wo_l, lit, &wl, scratch, counters);
+                xyz += self.direct.mirror(self, &pt, scratch, counters);
+            }
+            xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
+        }
+        SampleValue { film, xyz, coverage: 1.0 }
+    }
+
+    /// The second part of a Phong-shaded sample's shading, after its [`Context::light_phase`]
+    /// gathered `lit`: the BRDF under each lit light, the mirror delta lobe, lights with extent
+    /// and ambient light.
+    #[inline(always)]
+    pub(super) fn shade_phase(
+        &self,
+        cs: &CameraSample,
+        seen: &Seen,
+        material: usize,
+        lit: &[LitLight],
+        scratch: &mut Scratch,
+        counters: &mut Counters,
+    ) -> SampleValue {
+        let CameraSample { film, key, s, .. } = *cs;
+        let Some(Ok(View { ref hit, ref frame, wo_l })) = seen.view else {
+            return SampleValue { film, xyz: DVec3::ZERO, coverage: 0.0 };
+        };
+        let (sc, est) = (self.scene, &self.estimator);
+        let has_delta = self.plan.materials[material].delta.is_some();
         let wl = est.wavelengths(sc, key, s, self.spp());
         let brdf = self.plan.brdfs[material].as_ref();
-        let pt = super::direct::ShadingPoint { hit: &hit, frame: &frame, wo_l, material, brdf, wl: &wl };
-        let mut lit = std::mem::take(&mut scratch.lit);
-        self.gather_lights(&hit, &frame, wo_l, true, &mut lit, counters);
-        let tex = self.textures.point(sc, self.world, &hit, film, counters);
+        let pt = super::direct::ShadingPoint { hit, frame, wo_l, material, brdf, wl: &wl };
+        let tex = self.textures.point(sc, self.world, hit, film, counters);
         let mut xyz = DVec3::ZERO;
-        for l in &lit {
+        for l in lit {
             let q = LightQuery { material, brdf, light: l, wo: wo_l, texture: tex.as_ref() };
             xyz += l.g * est.light_xyz(sc, q, &wl, scratch, counters);
         }
         if has_delta {
-            xyz += self.spikes(material, wo_l, &lit, &wl, scratch, counters);
+            xyz += self.spikes(material, wo_l, lit, &wl, scratch, counters);
             xyz += self.direct.mirror(self, &pt, scratch, counters);
         }
-        scratch.lit = lit;
         xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
         xyz += est.ambient(material, &wl, counters);
         SampleValue { film, xyz, coverage: 1.0 }
