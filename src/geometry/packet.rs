@@ -1,4 +1,4 @@
-//! Rays four at a time: [`AnalyticShape::intersect_object`] for up to [`LANES`] object-space rays
+//! Rays eight at a time: [`AnalyticShape::intersect_object`] for up to [`LANES`] object-space rays
 //! that share their origin (a pinhole camera's), one ray per SIMD lane.
 //!
 //! Every lane computes what the scalar code computes, in the same order, as IEEE operations
@@ -17,8 +17,10 @@ use glam::{DMat4, DVec3};
 
 use super::shape::{AnalyticShape, ShapeKind};
 
-/// Rays per packet.
-pub const LANES: usize = 4;
+/// Rays per packet: eight, so that a packet's samples give the out-of-order core enough independent
+/// work in each phase of their shading (`render::integrator::sample`; four measured about 6 %
+/// slower on the copper sphere).
+pub const LANES: usize = 8;
 
 type F = [f64; LANES];
 
@@ -244,8 +246,9 @@ mod tests {
             for dl in d.iter_mut() {
                 *dl = [u() as f32, u() as f32, -1.0];
             }
-            let q = Query { shapes: &shapes, origins: &origins, d, t_min: [0.0, -1.0, 0.0, 2.5] };
-            let mut tm_a = [f32::INFINITY, 3.0, f32::INFINITY, 2.6];
+            let t_min = std::array::from_fn(|i| [0.0, -1.0, 0.0, 2.5][i % 4]);
+            let q = Query { shapes: &shapes, origins: &origins, d, t_min };
+            let mut tm_a = std::array::from_fn(|i| [f32::INFINITY, 3.0, f32::INFINITY, 2.6][i % 4]);
             let mut tm_b = tm_a;
             let a = closest_lanes(&q, &mut tm_a);
             let b = closest(&q, &mut tm_b);

@@ -375,7 +375,7 @@ mod tests {
                 .collect();
             let mut out = vec![None; n];
             world.intersect_packet(&rays, &shared, &mut out);
-            // longer slices go four at a time, a shorter `out` takes its share
+            // longer slices go `LANES` at a time, a shorter `out` takes its share
             let mut twice = vec![None; 2 * n];
             world.intersect_packet(&[rays.clone(), rays.clone()].concat(), &shared, &mut twice);
             assert_eq!(twice[..n], out[..]);

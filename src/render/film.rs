@@ -91,8 +91,8 @@ pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResu
     let mut alpha = vec![0.0; n];
     match ctx.filter() {
         Filter::Box => {
-            // The camera samples go in packets of four, in pixel and sample order (across pixels
-            // when spp is not a multiple of four): their closest hits are solved together
+            // The camera samples go in packets of eight, in pixel and sample order (across pixels
+            // when spp is not a multiple of eight): their closest hits are solved together
             // (`Context::camera_hits`), then each phase of their shading runs for the whole packet
             // before the next (`Context::prepare`, `light_phase`, `shade_phase`), so that the
             // samples' dependency chains overlap. Each pixel still sums its

@@ -136,7 +136,7 @@ impl Context<'_> {
         self.sample_hit(&cs, hit, scratch, counters)
     }
 
-    /// The closest hits of up to four camera rays (`out[i]` for `rays[i]`), solved together
+    /// The closest hits of up to [`LANES`](crate::geometry::packet::LANES) camera rays (`out[i]` for `rays[i]`), solved together
     /// ([`World::intersect_packet`]; the bits of one `intersect_from` per ray).
     #[inline(always)]
     pub(in crate::render) fn camera_hits(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
