@@ -281,3 +281,54 @@ radiance_scale = 4
         assert!(covered > 40, "{mode}, spp {spp}: only {covered} lit pixels");
     }
 }
+
+/// The Gaussian-filtered film is every sample's splat, one `Context::sample` at a time, summed
+/// per pixel in row-major source order with Mitsuba's weights (σ = 0.5 px, radius 2 px) and
+/// divided by the weight sum, however the pixel loop groups its camera rays: spp 1, 3 and 5
+/// (no multiple of the packet width), tiles of 5 px on a 13×7 image (aprons across tile
+/// edges), `auto` and a Monte Carlo mode.
+#[test]
+fn gaussian_film_is_the_splat_of_every_sample_whatever_the_packets() {
+    let base = ASYM.replace("resolution = [64, 48]", "resolution = [13, 7]");
+    assert!(base.contains("filter = \"gaussian\""), "the scene must ask for the Gaussian");
+    for (spp, mode) in [(1, "auto"), (3, "auto"), (5, "hero:4")] {
+        let mut sc = parse(&base);
+        sc.settings.spp = spp;
+        sc.settings.spectral = prism::scene::SpectralMode::parse(mode).unwrap();
+        let opts = RenderOptions { tile: 5, threads: Some(1), ..RenderOptions::default() };
+        let out = render::render(&sc, &opts).unwrap();
+        let world = render::world::build(&sc).unwrap();
+        let plan = prism::plan::Plan::build(&sc).unwrap();
+        let ctx = render::integrator::Context::new(&sc, &world, &plan).unwrap();
+        let (mut scratch, mut counters) = (ctx.scratch(), prism::render::stats::Counters::default());
+        let (w, h) = (sc.camera.width, sc.camera.height);
+        let mut samples = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                for s in 0..spp {
+                    samples.push(ctx.sample(x, y, s, &mut scratch, &mut counters));
+                }
+            }
+        }
+        let mut lit = 0;
+        for ty in 0..h {
+            for tx in 0..w {
+                let (mut acc, mut wsum) = (DVec3::ZERO, 0.0);
+                for v in &samples {
+                    let wy = render::gaussian_weight(v.film.1 - (ty as f64 + 0.5));
+                    let wt = wy * render::gaussian_weight(v.film.0 - (tx as f64 + 0.5));
+                    if wt > 0.0 {
+                        acc += v.xyz * wt;
+                        wsum += wt;
+                    }
+                }
+                let want = acc / wsum;
+                let got = out.film.at(tx as usize, ty as usize);
+                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+                assert_eq!(bits(got), bits(want), "{mode}, spp {spp}: pixel ({tx}, {ty})");
+                lit += usize::from(want.y > 0.0);
+            }
+        }
+        assert!(lit > 40, "{mode}, spp {spp}: only {lit} lit pixels");
+    }
+}

@@ -7,7 +7,8 @@
 
 use glam::DVec3;
 
-use super::integrator::{CameraSample, Context, LitLight, Seen, Stage};
+use super::integrator::{CameraSample, Context, LitLight, SampleValue, Seen, Stage};
+use super::spectral::Scratch;
 use super::stats::Counters;
 use super::{filter_apron, gaussian_weight};
 use crate::geometry::packet::LANES;
@@ -81,82 +82,111 @@ impl Film {
     }
 }
 
+/// Camera samples on their way through the integrator in packets of [`LANES`]: their closest
+/// hits are solved together (`Context::camera_hits`), then each phase of their shading runs for
+/// the whole packet before the next (`Context::prepare`, `light_phase`, `shade_phase`), so that
+/// the samples' dependency chains overlap. Finished samples are handed back in the order they
+/// came, each with its tag, so a film that sums or splats them in that order has the bits of
+/// one sample at a time.
+struct Packets<'c, 'a, T> {
+    ctx: &'c Context<'a>,
+    packet: Vec<(T, CameraSample)>,
+    rays: Vec<Ray>,
+    hits: [Option<Hit>; LANES],
+    seen: [Seen; LANES],
+    stages: [Stage; LANES],
+    lits: [Vec<LitLight>; LANES],
+    scratch: Scratch,
+    counters: Counters,
+}
+
+impl<'c, 'a, T: Copy> Packets<'c, 'a, T> {
+    fn new(ctx: &'c Context<'a>) -> Self {
+        Packets {
+            ctx,
+            packet: Vec::with_capacity(LANES),
+            rays: Vec::with_capacity(LANES),
+            hits: [None; LANES],
+            seen: Default::default(),
+            stages: Default::default(),
+            lits: Default::default(),
+            scratch: ctx.scratch(),
+            counters: Counters::default(),
+        }
+    }
+
+    /// Queue camera sample `cs` with `tag`; a full packet is traced and shaded, its samples
+    /// handed to `done`.
+    #[inline(always)]
+    fn push(&mut self, tag: T, cs: CameraSample, done: &mut impl FnMut(T, SampleValue)) {
+        self.rays.push(cs.ray);
+        self.packet.push((tag, cs));
+        if self.packet.len() == LANES {
+            self.flush(done);
+        }
+    }
+
+    /// Trace and shade the queued samples, handing each to `done` in queue order.
+    fn flush(&mut self, done: &mut impl FnMut(T, SampleValue)) {
+        let (ctx, n) = (self.ctx, self.rays.len());
+        ctx.camera_hits(&self.rays, &mut self.hits[..n]);
+        for k in 0..n {
+            self.seen[k] = ctx.prepare(&self.rays[k], self.hits[k].take());
+        }
+        for k in 0..n {
+            let (cs, lit) = (&self.packet[k].1, &mut self.lits[k]);
+            self.stages[k] = ctx.light_phase(cs, &self.seen[k], lit, &mut self.scratch, &mut self.counters);
+        }
+        for (k, (tag, cs)) in self.packet.drain(..).enumerate() {
+            let smp = match self.stages[k] {
+                Stage::Lit { material } => {
+                    let (seen, lit) = (&self.seen[k], &self.lits[k]);
+                    ctx.shade_phase(&cs, seen, material, lit, &mut self.scratch, &mut self.counters)
+                }
+                Stage::Done(v) => v,
+            };
+            done(tag, smp);
+        }
+        self.rays.clear();
+    }
+}
+
 /// Render the tile at (x0, y0) of size w × h.
 pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResult, Counters) {
-    let mut counters = Counters::default();
-    let mut scratch = ctx.scratch();
     let spp = ctx.spp();
     let n = (w * h) as usize;
     let mut xyz = vec![DVec3::ZERO; n];
     let mut alpha = vec![0.0; n];
-    match ctx.filter() {
+    // a pixel's sample positions, drawn a run at a time in SIMD lanes
+    let mut positions = [(0.0, 0.0); 64];
+    let counters = match ctx.filter() {
         Filter::Box => {
-            // The camera samples go in packets of eight, in pixel and sample order (across pixels
-            // when spp is not a multiple of eight): their closest hits are solved together
-            // (`Context::camera_hits`), then each phase of their shading runs for the whole packet
-            // before the next (`Context::prepare`, `light_phase`, `shade_phase`), so that the
-            // samples' dependency chains overlap. Each pixel still sums its
-            // samples in order from zero, so the film has the bits of one sample at a time.
-            // (pixel index, sample) and the sample's ray, per lane
-            let mut packet: Vec<(usize, CameraSample)> = Vec::with_capacity(LANES);
-            let mut rays: Vec<Ray> = Vec::with_capacity(LANES);
-            let mut hits: [Option<Hit>; LANES] = [None; LANES];
-            let mut seen: [Seen; LANES] = Default::default();
-            let mut stages: [Stage; LANES] = Default::default();
-            let mut lits: [Vec<LitLight>; LANES] = Default::default();
-            let mut flush = |packet: &mut Vec<(usize, CameraSample)>,
-                             rays: &mut Vec<Ray>,
-                             xyz: &mut [DVec3],
-                             alpha: &mut [f64]| {
-                let n = rays.len();
-                ctx.camera_hits(rays, &mut hits[..n]);
-                // phase by phase for the whole packet: every hit's frame, every sample's lights
-                // and shadow rays, then each sample's shading
-                for k in 0..n {
-                    seen[k] = ctx.prepare(&rays[k], hits[k].take());
-                }
-                for k in 0..n {
-                    stages[k] =
-                        ctx.light_phase(&packet[k].1, &seen[k], &mut lits[k], &mut scratch, &mut counters);
-                }
-                for (k, (i, cs)) in packet.drain(..).enumerate() {
-                    let smp = match stages[k] {
-                        Stage::Lit { material } => {
-                            ctx.shade_phase(&cs, &seen[k], material, &lits[k], &mut scratch, &mut counters)
-                        }
-                        Stage::Done(v) => v,
-                    };
-                    xyz[i] += smp.xyz;
-                    alpha[i] += smp.coverage;
-                }
-                rays.clear();
+            // in pixel and sample order (a packet spans pixels when spp is not a multiple of
+            // LANES); each pixel sums its samples in order from zero
+            let mut packets = Packets::new(ctx);
+            let mut add = |i: usize, smp: SampleValue| {
+                xyz[i] += smp.xyz;
+                alpha[i] += smp.coverage;
             };
-            // a pixel's sample positions, drawn a run at a time in SIMD lanes
-            let mut positions = [(0.0, 0.0); 64];
             for y in 0..h {
                 for x in 0..w {
                     let (px, py) = (x0 + x, y0 + y);
-                    let i = (y * w + x) as usize;
                     let pat = ctx.pixel_pattern(px, py);
                     for s0 in (0..spp).step_by(positions.len()) {
                         let run = &mut positions[..(spp - s0).min(64) as usize];
                         pat.positions(s0, run);
                         for (s, &at) in (s0..).zip(run.iter()) {
-                            let cs = ctx.camera_ray_at(px, py, s, at);
-                            rays.push(cs.ray);
-                            packet.push((i, cs));
-                            if packet.len() == LANES {
-                                flush(&mut packet, &mut rays, &mut xyz, &mut alpha);
-                            }
+                            packets.push((y * w + x) as usize, ctx.camera_ray_at(px, py, s, at), &mut add);
                         }
                     }
                 }
             }
-            flush(&mut packet, &mut rays, &mut xyz, &mut alpha);
+            packets.flush(&mut add);
             for i in 0..n {
                 xyz[i] /= spp as f64;
                 alpha[i] /= spp as f64;
             }
+            packets.counters
         }
         Filter::Gaussian => {
             let r = filter_apron(Filter::Gaussian) as i64;
@@ -166,42 +196,50 @@ pub fn render_tile(ctx: &Context, x0: u32, y0: u32, w: u32, h: u32) -> (TileResu
             let sx1 = (x0 as i64 + w as i64 + r).min(iw);
             let sy0 = (y0 as i64 - r).max(0);
             let sy1 = (y0 as i64 + h as i64 + r).min(ih);
+            // every sample of the apron splats into the tile's pixels it reaches, in source order
+            let mut splat = |(), smp: SampleValue| {
+                let (fx, fy) = smp.film;
+                let tx0 = ((fx - 0.5 - super::GAUSSIAN_RADIUS).ceil() as i64).max(x0 as i64);
+                let tx1 = ((fx - 0.5 + super::GAUSSIAN_RADIUS).floor() as i64).min(x0 as i64 + w as i64 - 1);
+                let ty0 = ((fy - 0.5 - super::GAUSSIAN_RADIUS).ceil() as i64).max(y0 as i64);
+                let ty1 = ((fy - 0.5 + super::GAUSSIAN_RADIUS).floor() as i64).min(y0 as i64 + h as i64 - 1);
+                for ty in ty0..=ty1 {
+                    let wy = gaussian_weight(fy - (ty as f64 + 0.5));
+                    for tx in tx0..=tx1 {
+                        let wt = wy * gaussian_weight(fx - (tx as f64 + 0.5));
+                        if wt > 0.0 {
+                            let i = ((ty - y0 as i64) * w as i64 + (tx - x0 as i64)) as usize;
+                            xyz[i] += smp.xyz * wt;
+                            alpha[i] += smp.coverage * wt;
+                            wsum[i] += wt;
+                        }
+                    }
+                }
+            };
+            let mut packets = Packets::new(ctx);
             for sy in sy0..sy1 {
                 for sx in sx0..sx1 {
                     let (sx, sy) = (sx as u32, sy as u32);
                     let pat = ctx.pixel_pattern(sx, sy);
-                    for s in 0..spp {
-                        let smp = ctx.sample_in(&pat, sx, sy, s, &mut scratch, &mut counters);
-                        let (fx, fy) = smp.film;
-                        let tx0 = ((fx - 0.5 - super::GAUSSIAN_RADIUS).ceil() as i64).max(x0 as i64);
-                        let tx1 = ((fx - 0.5 + super::GAUSSIAN_RADIUS).floor() as i64)
-                            .min(x0 as i64 + w as i64 - 1);
-                        let ty0 = ((fy - 0.5 - super::GAUSSIAN_RADIUS).ceil() as i64).max(y0 as i64);
-                        let ty1 = ((fy - 0.5 + super::GAUSSIAN_RADIUS).floor() as i64)
-                            .min(y0 as i64 + h as i64 - 1);
-                        for ty in ty0..=ty1 {
-                            let wy = gaussian_weight(fy - (ty as f64 + 0.5));
-                            for tx in tx0..=tx1 {
-                                let wt = wy * gaussian_weight(fx - (tx as f64 + 0.5));
-                                if wt > 0.0 {
-                                    let i = ((ty - y0 as i64) * w as i64 + (tx - x0 as i64)) as usize;
-                                    xyz[i] += smp.xyz * wt;
-                                    alpha[i] += smp.coverage * wt;
-                                    wsum[i] += wt;
-                                }
-                            }
+                    for s0 in (0..spp).step_by(positions.len()) {
+                        let run = &mut positions[..(spp - s0).min(64) as usize];
+                        pat.positions(s0, run);
+                        for (s, &at) in (s0..).zip(run.iter()) {
+                            packets.push((), ctx.camera_ray_at(sx, sy, s, at), &mut splat);
                         }
                     }
                 }
             }
+            packets.flush(&mut splat);
             for i in 0..n {
                 if wsum[i] > 0.0 {
                     xyz[i] /= wsum[i];
                     alpha[i] /= wsum[i];
                 }
             }
+            packets.counters
         }
-    }
+    };
     (TileResult { x0, y0, w, h, xyz, alpha }, counters)
 }
 
