@@ -216,6 +216,23 @@ material = "m"
     }
 }
 
+/// `text` at `spp` in spectral mode `mode`, rendered in 5-px tiles on one thread, with what a
+/// `Context` of it needs (to compute its samples one at a time).
+fn packet_render(
+    text: &str,
+    spp: u32,
+    mode: &str,
+) -> (prism::scene::Scene, render::RenderOutput, prism::geometry::World, prism::plan::Plan) {
+    let mut sc = parse(text);
+    sc.settings.spp = spp;
+    sc.settings.spectral = prism::scene::SpectralMode::parse(mode).unwrap();
+    let opts = RenderOptions { tile: 5, threads: Some(1), ..RenderOptions::default() };
+    let out = render::render(&sc, &opts).unwrap();
+    let world = render::world::build(&sc).unwrap();
+    let plan = prism::plan::Plan::build(&sc).unwrap();
+    (sc, out, world, plan)
+}
+
 /// The box-filtered film is each pixel's samples summed in order from zero and divided by spp,
 /// one `Context::sample` at a time, however the pixel loop groups its camera rays: spp 1, 3, 4
 /// and 5 (three of them no multiple of the packet width), tiles of 5 px on a 13×7 image
@@ -245,13 +262,7 @@ radiance_scale = 4
     for (text, spp, mode) in
         [(&base, 1, "auto"), (&base, 3, "auto"), (&base, 5, "hero:4"), (&base, 4, "auto"), (&area, 3, "auto")]
     {
-        let mut sc = parse(text);
-        sc.settings.spp = spp;
-        sc.settings.spectral = prism::scene::SpectralMode::parse(mode).unwrap();
-        let opts = RenderOptions { tile: 5, threads: Some(1), ..RenderOptions::default() };
-        let out = render::render(&sc, &opts).unwrap();
-        let world = render::world::build(&sc).unwrap();
-        let plan = prism::plan::Plan::build(&sc).unwrap();
+        let (sc, out, world, plan) = packet_render(text, spp, mode);
         let ctx = render::integrator::Context::new(&sc, &world, &plan).unwrap();
         let (mut scratch, mut counters) = (ctx.scratch(), prism::render::stats::Counters::default());
         let (w, h) = (sc.camera.width, sc.camera.height);
@@ -292,13 +303,7 @@ fn gaussian_film_is_the_splat_of_every_sample_whatever_the_packets() {
     let base = ASYM.replace("resolution = [64, 48]", "resolution = [13, 7]");
     assert!(base.contains("filter = \"gaussian\""), "the scene must ask for the Gaussian");
     for (spp, mode) in [(1, "auto"), (3, "auto"), (5, "hero:4")] {
-        let mut sc = parse(&base);
-        sc.settings.spp = spp;
-        sc.settings.spectral = prism::scene::SpectralMode::parse(mode).unwrap();
-        let opts = RenderOptions { tile: 5, threads: Some(1), ..RenderOptions::default() };
-        let out = render::render(&sc, &opts).unwrap();
-        let world = render::world::build(&sc).unwrap();
-        let plan = prism::plan::Plan::build(&sc).unwrap();
+        let (sc, out, world, plan) = packet_render(&base, spp, mode);
         let ctx = render::integrator::Context::new(&sc, &world, &plan).unwrap();
         let (mut scratch, mut counters) = (ctx.scratch(), prism::render::stats::Counters::default());
         let (w, h) = (sc.camera.width, sc.camera.height);

@@ -155,23 +155,7 @@ impl Direct {
     /// XYZ of the light with extent reflected at `pt` toward its ω_o (module doc): one light
     /// sample per sampled light and one BRDF sample (sample `s` of the pixel keyed `key`),
     /// MIS-weighted.
-    #[inline]
     pub fn shade(
-        &self,
-        ctx: &Context,
-        pt: &ShadingPoint,
-        sample: (u64, u32),
-        scratch: &mut Scratch,
-        counters: &mut Counters,
-    ) -> DVec3 {
-        if !self.active() || pt.wo_l.z <= 0.0 {
-            return DVec3::ZERO;
-        }
-        self.shade_lights(ctx, pt, sample, scratch, counters)
-    }
-
-    /// [`Direct::shade`] with lights with extent and ω_o above the surface.
-    fn shade_lights(
         &self,
         ctx: &Context,
         pt: &ShadingPoint,
@@ -180,6 +164,9 @@ impl Direct {
         counters: &mut Counters,
     ) -> DVec3 {
         let ShadingPoint { hit, frame, wo_l, material, .. } = *pt;
+        if !self.active() || wo_l.z <= 0.0 {
+            return DVec3::ZERO;
+        }
         let sc = ctx.scene;
         let (seed, spp) = (sc.settings.seed, ctx.spp());
         let p = hit.p.as_dvec3();

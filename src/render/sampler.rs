@@ -210,7 +210,7 @@ const BATCH: usize = 8;
 
 impl PixelPattern {
     /// [`PixelPattern::position`] of samples `first, first + 1, …` into `out`, bit for bit,
-    /// computed [`BATCH`] at a time in SIMD lanes: Kensler's permutations (whose rejection loop
+    /// computed eight at a time in SIMD lanes: Kensler's permutations (whose rejection loop
     /// runs until every lane has its value), the counter hashes and the jittered grid are the
     /// same operations per lane. Compiled for the SSE2 baseline and, where the CPU has it, AVX2
     /// ([`crate::simd`]). The samples must be the pattern's: `first + out.len() ≤ n` (a

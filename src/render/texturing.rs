@@ -97,26 +97,16 @@ impl SceneTextures {
         })
     }
 
-    /// The texture point of `hit` (seen through film position `film`), `None` for an untextured
-    /// material; counted in `texture.lookups` / `texture.instances`. A scene without textures
-    /// answers at the call, with no work.
+    /// Whether the scene has no textures (then [`SceneTextures::point`] is always `None`, and
+    /// the renderer does not call it).
     #[inline]
-    pub fn point(
-        &self,
-        scene: &Scene,
-        world: &World,
-        hit: &Hit,
-        film: (f64, f64),
-        counters: &mut Counters,
-    ) -> Option<TexturePoint> {
-        if self.materials.is_empty() {
-            return None;
-        }
-        self.textured_point(scene, world, hit, film, counters)
+    pub fn is_empty(&self) -> bool {
+        self.materials.is_empty()
     }
 
-    /// [`SceneTextures::point`] in a scene with textures.
-    fn textured_point(
+    /// The texture point of `hit` (seen through film position `film`), `None` for an untextured
+    /// material; counted in `texture.lookups` / `texture.instances`.
+    pub fn point(
         &self,
         scene: &Scene,
         world: &World,

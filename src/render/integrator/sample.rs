@@ -260,7 +260,9 @@ impl Context<'_> {
                 xyz += self.spikes(material, wo_l, lit, &wl, scratch, counters);
                 xyz += self.direct.mirror(self, &pt, scratch, counters);
             }
-            xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
+            if self.direct.active() {
+                xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
+            }
         }
         SampleValue { film, xyz, coverage: 1.0 }
     }
@@ -287,7 +289,12 @@ impl Context<'_> {
         let wl = est.wavelengths(sc, key, s, self.spp());
         let brdf = self.plan.brdfs[material].as_ref();
         let pt = crate::render::direct::ShadingPoint { hit, frame, wo_l, material, brdf, wl: &wl };
-        let tex = self.textures.point(sc, self.world, hit, film, counters);
+        // no call at all in a scene without textures (nor below without lights with extent)
+        let tex = if self.textures.is_empty() {
+            None
+        } else {
+            self.textures.point(sc, self.world, hit, film, counters)
+        };
         let mut xyz = DVec3::ZERO;
         for l in lit {
             let q = LightQuery { material, brdf, light: l, wo: wo_l, texture: tex.as_ref() };
@@ -297,7 +304,9 @@ impl Context<'_> {
             xyz += self.spikes(material, wo_l, lit, &wl, scratch, counters);
             xyz += self.direct.mirror(self, &pt, scratch, counters);
         }
-        xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
+        if self.direct.active() {
+            xyz += self.direct.shade(self, &pt, (key, s), scratch, counters);
+        }
         xyz += est.ambient(material, &wl, counters);
         SampleValue { film, xyz, coverage: 1.0 }
     }
