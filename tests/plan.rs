@@ -721,3 +721,27 @@ fn no_spike_table_for_a_mirror_under_an_environment_map() {
         assert!(pre.spikes[m].iter().all(Option::is_none), "{}", plan.materials[m].name);
     }
 }
+
+/// A pair with more possible blockers than `MAX_LISTED_OCCLUDERS` tests every object (its
+/// list would grow with the square of the scene), and no kept list is longer: a floor under a
+/// cloud of 80 small balls, every ball between the floor and the light.
+#[test]
+fn long_occluder_lists_are_not_kept() {
+    let mut t = String::from(
+        "[camera]\nposition = [0, 4, 12]\nlook_at = [0, 1, 0]\nresolution = [8, 6]\n[materials.m]\nmodel = \"lambert\"\n[[lights]]\ntype = \"point\"\nposition = [0, 30, 0]\nluminous_scale = 20\n[[objects]]\nshape = \"plane\"\nmaterial = \"m\"\n",
+    );
+    for k in 0..80 {
+        let (x, z) = ((k % 9) as f64 - 4.0, (k / 9) as f64 - 4.0);
+        t += &format!(
+            "[[objects]]\nshape = \"sphere\"\ncenter = [{x}, 2, {z}]\nradius = 0.2\nmaterial = \"m\"\n"
+        );
+    }
+    let plan = Plan::build(&parse(&t)).unwrap();
+    assert!(plan.shadows[0][0], "the floor needs its shadow rays");
+    assert_eq!(plan.occluders[0][0], None, "80 blockers: the floor's rays test everything");
+    let max = prism::plan::shadows::MAX_LISTED_OCCLUDERS;
+    assert!(plan.occluders.iter().flatten().flatten().all(|l| l.len() <= max));
+    // a ball's rays toward the light straight above it meet no other ball
+    assert_eq!(plan.occluders[1][0], None);
+    assert!(!plan.shadows[1][0]);
+}

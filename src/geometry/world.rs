@@ -263,11 +263,15 @@ impl World {
     /// The shadow-query set of `objects` (`None`: every object): its analytic shapes, and the
     /// BVH when one of them is a mesh (the BVH is tested whole).
     pub fn occluders(&self, objects: Option<&[u32]>) -> Occluders {
-        let has = |o: u32| objects.is_none_or(|objs| objs.contains(&o));
-        let analytic: Vec<u32> =
-            (0..self.analytic.len() as u32).filter(|&k| has(self.analytic[k as usize].0)).collect();
-        let meshes = self.shapes.iter().enumerate().filter(|(_, s)| matches!(s, Shape::Mesh(_)));
-        let bvh = self.bvh.is_some() && meshes.into_iter().any(|(o, _)| has(o as u32));
+        let Some(objects) = objects else {
+            let analytic = (0..self.analytic.len() as u32).collect();
+            return Occluders { analytic, bvh: self.bvh.is_some(), left_out: 0 };
+        };
+        // the analytic slots are in object order: each listed object's is found by bisection
+        let slot = |o: u32| self.analytic.binary_search_by_key(&o, |(obj, _)| *obj).ok();
+        let analytic: Vec<u32> = objects.iter().filter_map(|&o| slot(o)).map(|k| k as u32).collect();
+        let mesh = |o: u32| matches!(self.shapes.get(o as usize), Some(Shape::Mesh(_)));
+        let bvh = self.bvh.is_some() && objects.iter().any(|&o| mesh(o));
         let left_out = (self.analytic.len() - analytic.len()) as u32;
         Occluders { analytic, bvh, left_out }
     }

@@ -175,6 +175,10 @@ fn may_block(b: Bounds, a: Bounds, light: ShadowSource) -> bool {
     }
 }
 
+/// The longest occluder list kept for one (object, light) pair; a pair with more blockers tests
+/// every object (the lists would otherwise grow with the square of a large scene's objects).
+pub const MAX_LISTED_OCCLUDERS: usize = 64;
+
 /// The shadow rays of a scene: per (object, light) pair whether they are traced, and which
 /// objects they are tested against.
 #[derive(Clone, Debug, PartialEq)]
@@ -182,8 +186,9 @@ pub struct ShadowRays {
     /// `needed[object][light]`: shadow rays must be traced.
     pub needed: Vec<Vec<bool>>,
     /// `occluders[object][light]`: the objects a traced shadow ray is tested against, in scene
-    /// order, when the rule leaves some out; `None` tests every object (and is what an untraced
-    /// pair holds, so that forcing `needed` traces a complete test).
+    /// order, when the rule leaves some out and at most [`MAX_LISTED_OCCLUDERS`] remain; `None`
+    /// tests every object (and is what an untraced pair holds, so that forcing `needed` traces a
+    /// complete test).
     pub occluders: Vec<Vec<Option<Vec<u32>>>>,
 }
 
@@ -221,7 +226,7 @@ pub fn shadow_rays(scene: &Scene) -> ShadowRays {
                 .collect();
             let emitter = emitters.iter().any(|&e| may_block(e, bounds[a].0, source));
             out.needed[a][li] = !blockers.is_empty() || emitter;
-            if out.needed[a][li] && blockers.len() < n {
+            if out.needed[a][li] && blockers.len() < n && blockers.len() <= MAX_LISTED_OCCLUDERS {
                 out.occluders[a][li] = Some(blockers);
             }
         }
