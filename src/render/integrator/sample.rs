@@ -1,9 +1,9 @@
 //! A camera sample's way through the integrator: its ray, its closest hit made visible with
 //! its shading frame ([`Context::prepare`]), the lights that reach it with their shadow rays
-//! ([`Context::light_phase`]), and its shading ([`Context::shade_phase`]). The box-filtered
-//! pixel loop (`render::film`) runs each phase for a packet of samples before the next, so that
-//! their dependency chains overlap; [`Context::sample`] runs them for one sample. Either way a
-//! sample's value has the same bits.
+//! ([`Context::light_phase`]), and its shading ([`Context::shade_phase`]). The pixel loop
+//! (`render::film`, either filter) runs each phase for a packet of samples before the next, so
+//! that their dependency chains overlap; [`Context::sample`] runs them for one sample. Either
+//! way a sample's value has the same bits.
 
 use glam::{DVec3, Vec3};
 
