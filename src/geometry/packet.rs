@@ -10,8 +10,10 @@
 //! The loop over lanes is compiled for the SSE2 baseline and, where the CPU has it (checked at
 //! run time, [`crate::simd`]), for AVX2 (no FMA: fused products would round differently). The
 //! kernels are written element by element, which LLVM's SLP vectorizer packs two f64 lanes to
-//! an instruction in both copies (its default limit is 128-bit vectors); the gain is that the
-//! lanes' square roots and divisions overlap instead of forming one dependent chain.
+//! an instruction in both copies (its default limit is 128-bit vectors); the AVX2 copy's sphere
+//! is written in intrinsics instead, four lanes to an instruction (`sphere_lanes_avx2`). The
+//! gain is that the lanes' square roots and divisions overlap instead of forming one dependent
+//! chain.
 
 use glam::{DMat4, DVec3};
 
@@ -66,11 +68,20 @@ impl Lanes {
 
 /// Per lane, [`AnalyticShape::intersect_object`] of `o + t·d` over the lane's range: the root
 /// and whether there is one (the root of a lane without one is meaningless).
+#[cfg(test)]
+fn intersect_lanes(kind: ShapeKind, o: DVec3, l: &Lanes) -> (F, [bool; LANES]) {
+    intersect_lanes_in::<false>(kind, o, l)
+}
+
+/// [`intersect_lanes`]; `WIDE`: the sphere in AVX2 intrinsics (only from [`closest_avx2`]).
 #[inline(always)]
-pub(super) fn intersect_lanes(kind: ShapeKind, o: DVec3, l: &Lanes) -> (F, [bool; LANES]) {
+fn intersect_lanes_in<const WIDE: bool>(kind: ShapeKind, o: DVec3, l: &Lanes) -> (F, [bool; LANES]) {
     let mut t = [0.0; LANES];
     let mut ok = [false; LANES];
     match kind {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: WIDE is true only in `closest_avx2`, whose CPU has AVX2
+        ShapeKind::Sphere if WIDE => unsafe { sphere_lanes_avx2(o, l, &mut t, &mut ok) },
         ShapeKind::Sphere => sphere_lanes(o, l, &mut t, &mut ok),
         ShapeKind::Rectangle => flat_lanes(o, l, &mut t, &mut ok, |x, y| (x.abs() <= 1.0) & (y.abs() <= 1.0)),
         ShapeKind::Disk => flat_lanes(o, l, &mut t, &mut ok, |x, y| x * x + y * y <= 1.0),
@@ -146,10 +157,16 @@ pub(super) type Closest = [Option<(f64, usize, DVec3)>; LANES];
 /// closer.
 #[inline(always)]
 fn closest_lanes(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
+    closest_lanes_in::<false>(q, t_max)
+}
+
+/// [`closest_lanes`]; `WIDE` as in [`intersect_lanes_in`].
+#[inline(always)]
+fn closest_lanes_in<const WIDE: bool>(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
     let mut best: Closest = [None; LANES];
     for (k, ((_, s), o)) in q.shapes.iter().zip(q.origins).enumerate() {
         let lanes = Lanes::new(s.to_world().inverse_matrix(), &q.d, &q.t_min, t_max);
-        let (t, ok) = intersect_lanes(s.kind, *o, &lanes);
+        let (t, ok) = intersect_lanes_in::<WIDE>(s.kind, *o, &lanes);
         for i in 0..LANES {
             if ok[i] && best[i].is_none_or(|(bt, ..)| t[i] < bt) {
                 best[i] = Some((t[i], k, lanes.d(i)));
@@ -174,7 +191,63 @@ pub(super) fn closest(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn closest_avx2(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
-    closest_lanes(q, t_max)
+    closest_lanes_in::<true>(q, t_max)
+}
+
+/// [`sphere_lanes`] four lanes to a 256-bit register, the same IEEE operations in the same
+/// order (Rust's ordered comparisons as `_OQ` predicates, `!=` as `_NEQ_UQ`, negation and
+/// `copysign` as sign-bit logic), so every lane has its bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sphere_lanes_avx2(o: DVec3, l: &Lanes, t: &mut F, ok: &mut [bool; LANES]) {
+    use std::arch::x86_64::*;
+    let oo = (o.x * o.x + o.y * o.y) + o.z * o.z;
+    let c = oo - 1.0;
+    let (ox, oy, oz, vc) = (_mm256_set1_pd(o.x), _mm256_set1_pd(o.y), _mm256_set1_pd(o.z), _mm256_set1_pd(c));
+    let (one, zero, sign) = (_mm256_set1_pd(1.0), _mm256_setzero_pd(), _mm256_set1_pd(-0.0));
+    for g in (0..LANES).step_by(4) {
+        // SAFETY: g + 4 ≤ LANES, so every load and store stays inside its array
+        unsafe {
+            let ld = |a: &F| _mm256_loadu_pd(a.as_ptr().add(g));
+            let (dx, dy, dz, tmin, tmax) = (ld(&l.dx), ld(&l.dy), ld(&l.dz), ld(&l.t_min), ld(&l.t_max));
+            let (mul, add, sub) =
+                (|x, y| _mm256_mul_pd(x, y), |x, y| _mm256_add_pd(x, y), |x, y| _mm256_sub_pd(x, y));
+            let a = add(add(mul(dx, dx), mul(dy, dy)), mul(dz, dz));
+            let b = add(add(mul(ox, dx), mul(oy, dy)), mul(oz, dz));
+            let ba = _mm256_div_pd(b, a);
+            let (lx, ly, lz) = (sub(ox, mul(dx, ba)), sub(oy, mul(dy, ba)), sub(oz, mul(dz, ba)));
+            let ll = _mm256_sqrt_pd(add(add(mul(lx, lx), mul(ly, ly)), mul(lz, lz)));
+            let disc = mul(mul(a, sub(one, ll)), add(one, ll));
+            let root = _mm256_sqrt_pd(disc);
+            // copysign(root, b), then -(b + that)
+            let signed = _mm256_or_pd(_mm256_andnot_pd(sign, root), _mm256_and_pd(sign, b));
+            let q = _mm256_xor_pd(add(b, signed), sign);
+            let (r0, r1) = (_mm256_div_pd(q, a), _mm256_div_pd(vc, q));
+            let bb = mul(b, b);
+            let far = _mm256_and_pd(
+                _mm256_and_pd(_mm256_cmp_pd(tmin, zero, _CMP_GE_OQ), _mm256_cmp_pd(vc, zero, _CMP_GT_OQ)),
+                _mm256_cmp_pd(b, zero, _CMP_GT_OQ),
+            );
+            let bound = mul(_mm256_set1_pd(-1e-9), add(bb, mul(a, _mm256_set1_pd(oo + 1.0))));
+            let neg = _mm256_cmp_pd(sub(bb, mul(a, vc)), bound, _CMP_LT_OQ);
+            let missed =
+                _mm256_and_pd(_mm256_cmp_pd(a, _mm256_set1_pd(1e-150), _CMP_GE_OQ), _mm256_or_pd(far, neg));
+            let first = _mm256_cmp_pd(r0, r1, _CMP_LE_OQ);
+            let (t0, t1) = (_mm256_blendv_pd(r1, r0, first), _mm256_blendv_pd(r0, r1, first));
+            let inside =
+                |x| _mm256_and_pd(_mm256_cmp_pd(x, tmin, _CMP_GT_OQ), _mm256_cmp_pd(x, tmax, _CMP_LT_OQ));
+            let (in0, in1) = (inside(t0), inside(t1));
+            _mm256_storeu_pd(t.as_mut_ptr().add(g), _mm256_blendv_pd(t1, t0, in0));
+            let good = _mm256_and_pd(
+                _mm256_and_pd(_mm256_cmp_pd(disc, zero, _CMP_GE_OQ), _mm256_cmp_pd(q, zero, _CMP_NEQ_UQ)),
+                _mm256_or_pd(in0, in1),
+            );
+            let bits = _mm256_movemask_pd(_mm256_andnot_pd(missed, good));
+            for k in 0..4 {
+                ok[g + k] = (bits >> k) & 1 != 0;
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -214,6 +287,15 @@ mod tests {
                 let oo = s.object_origin(o);
                 let lanes = Lanes::new(s.to_world().inverse_matrix(), &d, &t_min, &t_max);
                 let (tl, ok) = intersect_lanes(kind, oo, &lanes);
+                #[cfg(target_arch = "x86_64")]
+                if crate::simd::avx2() {
+                    // the AVX2 copy (the sphere's intrinsics) finds the same verdicts and roots
+                    let (tw, okw) = intersect_lanes_in::<true>(kind, oo, &lanes);
+                    assert_eq!(okw, ok, "{kind:?}");
+                    for j in (0..LANES).filter(|&j| ok[j]) {
+                        assert_eq!(tw[j].to_bits(), tl[j].to_bits(), "{kind:?} lane {j}");
+                    }
+                }
                 for j in 0..LANES {
                     let ray = Ray { o, d: Vec3::from(d[j]), t_min: t_min[j], t_max: t_max[j] };
                     let want = s.intersect_t(&ray);
