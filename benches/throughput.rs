@@ -274,6 +274,13 @@ fn camera_pass(world: &prism::geometry::World, rays: &[Ray]) -> usize {
 }
 
 #[inline(never)]
+fn camera_packet_pass(world: &prism::geometry::World, rays: &[Ray], out: &mut [Option<Hit>]) -> usize {
+    let origin = world.shared_origin(rays[0].o);
+    world.intersect_packet(rays, &origin, out);
+    out.iter().filter(|h| h.is_some()).count()
+}
+
+#[inline(never)]
 fn shadow_pass(world: &prism::geometry::World, hits: &[Hit], light: Vec3) -> usize {
     hits.iter().filter(|h| world.occluded(h, light)).count()
 }
@@ -299,7 +306,10 @@ fn bvh_rows(sc: &Scene, runs: u32) {
         }
     }
     let (cr, nh) = ray_rate(rays.len(), runs, || camera_pass(&world, &rays));
+    let mut packed = vec![None; rays.len()];
+    let (pr, np) = ray_rate(rays.len(), runs, || camera_packet_pass(&world, &rays, &mut packed));
     let cam_hits: Vec<Option<Hit>> = rays.iter().map(|r| world.intersect(r)).collect();
+    assert_eq!(hits_hash(&packed), hits_hash(&cam_hits), "packets find the hits of single rays");
     let hits: Vec<Hit> = cam_hits.iter().flatten().copied().collect();
     let light = sc.lights[0].sample(DVec3::ZERO).p_light.expect("a point light").as_vec3();
     let (sr, occ) = ray_rate(hits.len(), runs, || shadow_pass(&world, &hits, light));
@@ -314,6 +324,12 @@ fn bvh_rows(sc: &Scene, runs: u32) {
     let (rr, nr) = ray_rate(random.len(), runs, || incoherent_pass(&world, &random));
     let pct = |a: usize, b: usize| 100.0 * a as f64 / b as f64;
     println!("| camera (closest hit, {:.1} % hit) | {} | {cr:.3} |", pct(nh, rays.len()), rays.len());
+    println!(
+        "| camera, {}-ray packets (closest hit, {:.1} % hit) | {} | {pr:.3} |",
+        prism::geometry::PACKET,
+        pct(np, rays.len()),
+        rays.len()
+    );
     println!("| shadow (any hit, {:.1} % occluded) | {} | {sr:.3} |", pct(occ, hits.len()), hits.len());
     println!("| incoherent (closest hit, {:.1} % hit) | {} | {rr:.3} |", pct(nr, random.len()), random.len());
     if args().iter().any(|a| a == "--bvh-hash") {

@@ -21,6 +21,10 @@ use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::cwbvh::node::{CwBvhNode, extract_byte64};
 use obvhs::triangle::Triangle;
 
+mod packet;
+
+pub use packet::PACKET;
+
 use super::mesh::TriangleMesh;
 use super::ray::{Ray, gamma};
 use super::triangle::{self, TriangleHit, TriangleSoa, WatertightRay};
@@ -36,6 +40,8 @@ pub struct MeshBvh {
     tris: Vec<TriangleSoa>,
     /// Where each BVH slot's triangle came from.
     slots: Vec<Slot>,
+    /// Levels from the root (1) to the deepest node.
+    depth: u32,
 }
 
 /// A BVH slot's origin: the object, the triangle's index in that mesh and its vertex indices
@@ -227,6 +233,7 @@ impl MeshBvh {
         let bvh = MeshBvh {
             tris: bvh_tris.collect(),
             slots: order.iter().map(|&i| slots[i as usize]).collect(),
+            depth: depth(&cw.nodes),
             cw,
         };
         (bvh, start.elapsed())
@@ -317,6 +324,27 @@ impl MeshBvh {
         }
         hit_mask
     }
+}
+
+/// Levels from the root (1) to the deepest node (0 for no nodes); a node's internal children
+/// are the `imask.count_ones()` nodes from `child_base_idx`.
+fn depth(nodes: &[CwBvhNode]) -> u32 {
+    let mut deepest = 0;
+    let mut todo = if nodes.is_empty() { vec![] } else { vec![(0u32, 1u32)] };
+    while let Some((i, d)) = todo.pop() {
+        deepest = deepest.max(d);
+        let n = &nodes[i as usize];
+        todo.extend((0..n.imask.count_ones()).map(|k| (n.child_base_idx + k, d + 1)));
+    }
+    deepest
+}
+
+/// obvhs's `ray_get_octant_inv4`: the direction's octant, inverted, in each of the four bytes
+/// (a negative zero counts as positive).
+fn octant_inv4(d: Vec3A) -> u32 {
+    (if d.x < 0.0 { 0 } else { 0x0404_0404 })
+        | (if d.y < 0.0 { 0 } else { 0x0202_0202 })
+        | (if d.z < 0.0 { 0 } else { 0x0101_0101 })
 }
 
 /// Asks the CPU to bring the first `count` items of `items` into the cache (every 64-byte line

@@ -44,6 +44,7 @@ mod transform;
 mod triangle;
 mod world;
 
+pub use bvh::PACKET;
 pub use frame::Frame;
 pub use hit::{Hit, HitNeeds};
 pub use interp::{barycentric, interpolate, perspective_correct};

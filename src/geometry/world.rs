@@ -8,7 +8,7 @@
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::bvh::{BvhHit, MeshBvh};
+use super::bvh::{BvhHit, MeshBvh, PACKET};
 use super::hit::{Hit, HitNeeds};
 use super::mesh::{TriangleMesh, face_normal};
 use super::packet;
@@ -37,6 +37,12 @@ impl Occluders {
     /// Analytic shapes a query against this set does not test.
     pub fn left_out(&self) -> u32 {
         self.left_out
+    }
+
+    /// Whether a query against this set goes through the BVH (the world has meshes and the
+    /// set lists one).
+    pub fn meshes(&self) -> bool {
+        self.bvh
     }
 }
 
@@ -205,8 +211,12 @@ impl World {
         };
         let mut t_max = std::array::from_fn(|i| lane(i).t_max);
         let best = packet::closest(&q, &mut t_max);
-        for (i, (o, ray)) in out.iter_mut().zip(rays).enumerate() {
-            *o = self.closest_hit(ray, t_max[i], best[i].map(|(t, k, d)| (t, k, origin.objects[k], d)));
+        let mut meshes = [None; packet::LANES];
+        if let Some(bvh) = &self.bvh {
+            bvh.intersect_packet(rays, &t_max, &mut meshes);
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.closest_of(meshes[i], best[i].map(|(t, k, d)| (t, k, origin.objects[k], d)));
         }
     }
 
@@ -239,8 +249,13 @@ impl World {
     /// and the range it left (`t_max`): a nearer mesh triangle's, or that root's record.
     #[inline(always)]
     fn closest_hit(&self, ray: &Ray, t_max: f32, best: Option<(f64, usize, DVec3, DVec3)>) -> Option<Hit> {
-        if let Some(bvh) = &self.bvh
-            && let Some(bh) = bvh.intersect(ray, t_max)
+        self.closest_of(self.bvh.as_ref().and_then(|b| b.intersect(ray, t_max)), best)
+    }
+
+    /// [`World::closest_hit`] given the BVH's closest hit in that range.
+    #[inline(always)]
+    fn closest_of(&self, mesh: Option<BvhHit>, best: Option<(f64, usize, DVec3, DVec3)>) -> Option<Hit> {
+        if let Some(bh) = mesh
             && best.is_none_or(|(bt, ..)| (bh.hit.t as f64) < bt)
             && let Some(Shape::Mesh(m)) = self.shapes.get(bh.slot.object as usize)
         {
@@ -284,6 +299,25 @@ impl World {
         }
         among.analytic.iter().any(|&k| self.analytic[k as usize].1.intersect_t(ray).is_some())
             || (among.bvh && self.bvh.as_ref().is_some_and(|b| b.occluded(ray)))
+    }
+
+    /// The analytic part of [`World::occluded_among`]: whether a shape of `among` blocks `ray`.
+    pub fn occluded_by_shapes(&self, ray: &Ray, among: &Occluders) -> bool {
+        ray.is_valid()
+            && among.analytic.iter().any(|&k| self.analytic[k as usize].1.intersect_t(ray).is_some())
+    }
+
+    /// The mesh part of [`World::occluded_among`] for each of `rays` (`out[i]`: whether a
+    /// triangle blocks `rays[i]`, which must be valid), [`PACKET`] rays at a time through the
+    /// BVH, each answer its own traversal's.
+    pub fn occluded_by_meshes(&self, rays: &[Ray], out: &mut [bool]) {
+        let Some(bvh) = &self.bvh else {
+            out.fill(false);
+            return;
+        };
+        for (r, o) in rays.chunks(PACKET).zip(out.chunks_mut(PACKET)) {
+            bvh.occluded_packet(r, o);
+        }
     }
 
     /// Shadow query toward the point `to` (a point light): true when something lies strictly

@@ -1,0 +1,563 @@
+//! Packets of up to eight rays through the BVH together (Wald, Slusallek, Benthin, Wagner,
+//! "Interactive Rendering with Coherent Ray Tracing", Eurographics 2001): one stack of
+//! `(node, rays that entered it)`, and each node's eight child boxes tested against all the
+//! packet's rays at once, one ray per SIMD lane. Coherent rays (a camera's neighbouring pixels,
+//! shadow rays toward one light) enter mostly the same nodes, so a node's bytes are decoded once
+//! for the whole packet instead of once per ray.
+//!
+//! **Each ray's answer has the bits of its single-ray traversal.** The packet goes depth first
+//! in obvhs's order for the rays' common octant (a node's leaf triangles by descending hit-mask
+//! bit, then its internal children by descending bit), so every ray meets the nodes and
+//! triangles it enters in the order it would meet them alone. By induction its `t_max` is the
+//! same at each of them; its box test is the scalar one's IEEE operations in the same order
+//! (`mx`, `mn` are `_mm_max_ps` / `_mm_min_ps` exactly, NaN included), so it enters the same
+//! children and tests the same triangles, with the same triangle test. A packet whose rays do
+//! not share their octant and direction signs goes ray by ray, and so does every packet on other
+//! architectures than x86_64 (the lanes are written in its SSE2 and AVX instructions).
+
+// (off x86_64 only the ray-by-ray path is compiled in)
+#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+
+use obvhs::cwbvh::node::{CwBvhNode, extract_byte64};
+
+use super::{BvhHit, FAR_SCALE, MIN_DIR, MeshBvh};
+use crate::geometry::ray::Ray;
+use crate::geometry::triangle::{self, TriangleHit, WatertightRay};
+
+/// Rays per BVH packet.
+pub const PACKET: usize = 8;
+
+type F = [f32; PACKET];
+
+/// The deepest BVH (root at depth 1) whose traversal fits the packet stack: obvhs's own
+/// single-ray stack holds 32 groups, so a deeper tree is traversed ray by ray.
+pub(super) const MAX_PACKET_DEPTH: u32 = 32;
+
+/// Seven pending siblings per level at most.
+const STACK: usize = 7 * MAX_PACKET_DEPTH as usize + 1;
+
+/// The packet's rays as the node test wants them, by coordinate; the signs are the packet's.
+struct Rays {
+    o: [F; 3],
+    inv: [F; 3],
+    t_min: F,
+    /// −1 on axes where the rays go up, +1 where they go down (as `NodeRay::near_pad`).
+    near_pad: [f32; 3],
+    neg: [bool; 3],
+    oct_inv4: u32,
+}
+
+impl Rays {
+    /// `None` unless every ray has the first one's octant and direction signs.
+    fn new(rays: &[Ray]) -> Option<Rays> {
+        let signs = |r: &Ray| {
+            let d = glam::Vec3A::from(r.d);
+            let inv = d.abs().max(glam::Vec3A::splat(MIN_DIR)).copysign(d).recip();
+            let neg = [inv.x < 0.0, inv.y < 0.0, inv.z < 0.0];
+            (inv, neg, super::octant_inv4(d))
+        };
+        let (_, neg, oct_inv4) = signs(&rays[0]);
+        let mut r = Rays {
+            o: [[0.0; PACKET]; 3],
+            inv: [[0.0; PACKET]; 3],
+            t_min: [0.0; PACKET],
+            near_pad: neg.map(|n| if n { 1.0 } else { -1.0 }),
+            neg,
+            oct_inv4,
+        };
+        for i in 0..PACKET {
+            // idle lanes repeat the last ray (their answers are never read)
+            let ray = &rays[i.min(rays.len() - 1)];
+            let (inv, n, oct) = signs(ray);
+            if n != neg || oct != oct_inv4 {
+                return None;
+            }
+            for a in 0..3 {
+                r.o[a][i] = ray.o[a];
+                r.inv[a][i] = inv[a];
+            }
+            r.t_min[i] = ray.t_min;
+        }
+        Some(r)
+    }
+}
+
+/// A node's quantised child planes as f32, per axis: `[near, far]` of each of the 8 children
+/// (the bytes swapped where the packet's rays go down that axis, as the scalar test's mask does).
+#[inline(always)]
+fn planes(node: &CwBvhNode, neg: &[bool; 3]) -> [[F; 2]; 3] {
+    let axes = [
+        (&node.child_min_x, &node.child_max_x),
+        (&node.child_min_y, &node.child_max_y),
+        (&node.child_min_z, &node.child_max_z),
+    ];
+    std::array::from_fn(|k| {
+        let (lo, hi) = if neg[k] { (axes[k].1, axes[k].0) } else { (axes[k].0, axes[k].1) };
+        [lo.map(f32::from), hi.map(f32::from)]
+    })
+}
+
+/// One vector of node-test lanes: the IEEE operations the scalar test (`super::node_hits`)
+/// uses, as its SSE2 instructions perform them (`max`, `min` are `_mm_max_ps` / `_mm_min_ps`:
+/// the second operand unless the first is greater / smaller, so NaNs resolve alike).
+#[cfg(target_arch = "x86_64")]
+trait Lane: Copy {
+    unsafe fn splat(x: f32) -> Self;
+    unsafe fn load(x: &F) -> Self;
+    unsafe fn add(self, o: Self) -> Self;
+    unsafe fn sub(self, o: Self) -> Self;
+    unsafe fn mul(self, o: Self) -> Self;
+    unsafe fn max(self, o: Self) -> Self;
+    unsafe fn min(self, o: Self) -> Self;
+    /// Bit i set where lane i of `self <= o`.
+    unsafe fn le_bits(self, o: Self) -> u8;
+}
+
+/// Eight lanes as two SSE2 vectors (the x86_64 baseline).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct Sse([std::arch::x86_64::__m128; 2]);
+
+#[cfg(target_arch = "x86_64")]
+impl Lane for Sse {
+    #[inline(always)]
+    unsafe fn splat(x: f32) -> Self {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        unsafe { Sse([_mm_set1_ps(x); 2]) }
+    }
+    #[inline(always)]
+    unsafe fn load(x: &F) -> Self {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is the x86_64 baseline; both 4-lane reads stay inside `x`.
+        unsafe { Sse([_mm_loadu_ps(x.as_ptr()), _mm_loadu_ps(x.as_ptr().add(4))]) }
+    }
+    #[inline(always)]
+    unsafe fn add(self, o: Self) -> Self {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        unsafe { Sse([_mm_add_ps(self.0[0], o.0[0]), _mm_add_ps(self.0[1], o.0[1])]) }
+    }
+    #[inline(always)]
+    unsafe fn sub(self, o: Self) -> Self {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        unsafe { Sse([_mm_sub_ps(self.0[0], o.0[0]), _mm_sub_ps(self.0[1], o.0[1])]) }
+    }
+    #[inline(always)]
+    unsafe fn mul(self, o: Self) -> Self {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        unsafe { Sse([_mm_mul_ps(self.0[0], o.0[0]), _mm_mul_ps(self.0[1], o.0[1])]) }
+    }
+    #[inline(always)]
+    unsafe fn max(self, o: Self) -> Self {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        unsafe { Sse([_mm_max_ps(self.0[0], o.0[0]), _mm_max_ps(self.0[1], o.0[1])]) }
+    }
+    #[inline(always)]
+    unsafe fn min(self, o: Self) -> Self {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        unsafe { Sse([_mm_min_ps(self.0[0], o.0[0]), _mm_min_ps(self.0[1], o.0[1])]) }
+    }
+    #[inline(always)]
+    unsafe fn le_bits(self, o: Self) -> u8 {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86_64 baseline.
+        let m = |a, b| unsafe { _mm_movemask_ps(_mm_cmple_ps(a, b)) as u8 };
+        m(self.0[0], o.0[0]) | m(self.0[1], o.0[1]) << 4
+    }
+}
+
+/// Eight lanes in one AVX vector (used only from the traversal's AVX2 copy).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct Avx(std::arch::x86_64::__m256);
+
+#[cfg(target_arch = "x86_64")]
+impl Lane for Avx {
+    #[inline(always)]
+    unsafe fn splat(x: f32) -> Self {
+        // SAFETY (caller): the CPU has AVX2.
+        unsafe { Avx(std::arch::x86_64::_mm256_set1_ps(x)) }
+    }
+    #[inline(always)]
+    unsafe fn load(x: &F) -> Self {
+        // SAFETY (caller): the CPU has AVX2; the read is `x` itself.
+        unsafe { Avx(std::arch::x86_64::_mm256_loadu_ps(x.as_ptr())) }
+    }
+    #[inline(always)]
+    unsafe fn add(self, o: Self) -> Self {
+        unsafe { Avx(std::arch::x86_64::_mm256_add_ps(self.0, o.0)) }
+    }
+    #[inline(always)]
+    unsafe fn sub(self, o: Self) -> Self {
+        unsafe { Avx(std::arch::x86_64::_mm256_sub_ps(self.0, o.0)) }
+    }
+    #[inline(always)]
+    unsafe fn mul(self, o: Self) -> Self {
+        unsafe { Avx(std::arch::x86_64::_mm256_mul_ps(self.0, o.0)) }
+    }
+    #[inline(always)]
+    unsafe fn max(self, o: Self) -> Self {
+        unsafe { Avx(std::arch::x86_64::_mm256_max_ps(self.0, o.0)) }
+    }
+    #[inline(always)]
+    unsafe fn min(self, o: Self) -> Self {
+        unsafe { Avx(std::arch::x86_64::_mm256_min_ps(self.0, o.0)) }
+    }
+    #[inline(always)]
+    unsafe fn le_bits(self, o: Self) -> u8 {
+        use std::arch::x86_64::*;
+        // `_CMP_LE_OQ`: `_mm_cmple_ps`'s predicate (they differ only in signalling)
+        unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(self.0, o.0)) as u8 }
+    }
+}
+
+/// Axis `k`'s `a = e/d` and the widened near and far offsets `b ± pad·a`, `b = (p − o)/d`, in
+/// every lane.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn axis<V: Lane>(r: &Rays, extent: [f32; 3], p: [f32; 3], k: usize) -> (V, V, V) {
+    // SAFETY (caller): the CPU has `V`'s instructions.
+    unsafe {
+        let inv = V::load(&r.inv[k]);
+        let a = V::splat(extent[k]).mul(inv);
+        let b = V::splat(p[k]).sub(V::load(&r.o[k])).mul(inv);
+        let pad = V::splat(r.near_pad[k]).mul(a);
+        (a, b.add(pad), b.sub(pad))
+    }
+}
+
+/// For each of the node's 8 children, which of the lanes in `active` enter it before their
+/// `t_max`: the scalar node test of every lane, in vectors of type `V`.
+///
+/// Child box planes are `p + q·e`, so a slab distance is `t = q·a + b` with `a = e/d`,
+/// `b = (p − o)/d`; the box is widened by one step on each side (`b ± pad·a`) and the exit
+/// distance scaled by `1 + 2γ₅`, exactly as `super::node_hits` does.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn node_lanes<V: Lane>(
+    node: &CwBvhNode,
+    r: &Rays,
+    t_max: &F,
+    active: u8,
+    child_bits8: u64,
+) -> [u8; 8] {
+    let extent = node.e.map(|e| f32::from_bits((e as u32) << 23));
+    let p = node.p.to_array();
+    let q = planes(node, &r.neg);
+    let mut out = [0u8; 8];
+    // SAFETY (caller): the CPU has `V`'s instructions.
+    unsafe {
+        let (x, y, z) = (axis::<V>(r, extent, p, 0), axis::<V>(r, extent, p, 1), axis::<V>(r, extent, p, 2));
+        let (lo, hi, scale) = (V::load(&r.t_min), V::load(t_max), V::splat(FAR_SCALE));
+        for (c, lanes) in out.iter_mut().enumerate() {
+            if extract_byte64(child_bits8, c) == 0 {
+                continue; // an empty slot
+            }
+            let t = |q: f32, a: V, b: V| V::splat(q).mul(a).add(b);
+            let (tnx, tny, tnz) = (t(q[0][0][c], x.0, x.1), t(q[1][0][c], y.0, y.1), t(q[2][0][c], z.0, z.1));
+            let (tfx, tfy, tfz) = (t(q[0][1][c], x.0, x.2), t(q[1][1][c], y.0, y.2), t(q[2][1][c], z.0, z.2));
+            let near = tnx.max(tny).max(tnz.max(lo));
+            let far = tfx.min(tfy).min(tfz).mul(scale).min(hi);
+            *lanes = near.le_bits(far) & active;
+        }
+    }
+    out
+}
+
+/// The mask of the first `n` lanes.
+fn lanes(n: usize) -> u8 {
+    (u16::MAX >> (16 - n)) as u8
+}
+
+/// What a packet looks for: every ray's closest hit, or whether anything blocks it.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Query {
+    Closest,
+    Any,
+}
+
+/// The rays' states through one traversal.
+struct Lanes {
+    wr: [WatertightRay; PACKET],
+    t_max: F,
+    best: [Option<(usize, TriangleHit)>; PACKET],
+    /// Rays that found an occluder (`Query::Any`): they stop.
+    blocked: u8,
+}
+
+impl MeshBvh {
+    /// [`MeshBvh::intersect`] of each of up to [`PACKET`] rays (`out[i]`: `rays[i]` over
+    /// `(t_min, t_max[i])`), with the same bits, traversed together where their directions share
+    /// signs.
+    pub fn intersect_packet(&self, rays: &[Ray], t_max: &[f32], out: &mut [Option<BvhHit>]) {
+        self.intersect_packet_in(rays, t_max, out, crate::simd::avx2())
+    }
+
+    /// [`MeshBvh::intersect_packet`]; `wide`: the AVX2 copy (only where the CPU has AVX2).
+    fn intersect_packet_in(&self, rays: &[Ray], t_max: &[f32], out: &mut [Option<BvhHit>], wide: bool) {
+        let n = rays.len().min(t_max.len()).min(out.len());
+        if n == 0 || self.tris.is_empty() {
+            out[..n].fill(None);
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(r) = self.packed(&rays[..n]) {
+            let mut l = Lanes::new(&rays[..n], &|i| t_max[i.min(n - 1)]);
+            self.traverse(&r, &mut l, lanes(n), Query::Closest, wide);
+            for (o, best) in out[..n].iter_mut().zip(l.best) {
+                *o = best.map(|(id, hit)| BvhHit {
+                    slot: self.slots[id],
+                    positions: self.tris[id].vertices(),
+                    hit,
+                });
+            }
+            return;
+        }
+        let _ = wide;
+        for i in 0..n {
+            out[i] = self.intersect(&rays[i], t_max[i]);
+        }
+    }
+
+    /// [`MeshBvh::occluded`] of each of up to [`PACKET`] rays (`out[i]` for `rays[i]`).
+    pub fn occluded_packet(&self, rays: &[Ray], out: &mut [bool]) {
+        self.occluded_packet_in(rays, out, crate::simd::avx2())
+    }
+
+    /// [`MeshBvh::occluded_packet`]; `wide`: the AVX2 copy (only where the CPU has AVX2).
+    fn occluded_packet_in(&self, rays: &[Ray], out: &mut [bool], wide: bool) {
+        let n = rays.len().min(out.len());
+        if n == 0 || self.tris.is_empty() {
+            out[..n].fill(false);
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(r) = self.packed(&rays[..n]) {
+            let mut l = Lanes::new(&rays[..n], &|i| rays[i.min(n - 1)].t_max);
+            self.traverse(&r, &mut l, lanes(n), Query::Any, wide);
+            for (i, o) in out[..n].iter_mut().enumerate() {
+                *o = l.blocked >> i & 1 != 0;
+            }
+            return;
+        }
+        let _ = wide;
+        for i in 0..n {
+            out[i] = self.occluded(&rays[i]);
+        }
+    }
+
+    /// The packet's rays for the node test where they can go together: two to [`PACKET`] rays
+    /// with one octant and sign pattern, through a tree the packet stack holds.
+    #[cfg(target_arch = "x86_64")]
+    fn packed(&self, rays: &[Ray]) -> Option<Rays> {
+        (rays.len() > 1 && rays.len() <= PACKET && self.depth <= MAX_PACKET_DEPTH)
+            .then(|| Rays::new(rays))
+            .flatten()
+    }
+
+    /// The traversal: its AVX2 copy if `wide` (which callers set only where the CPU has AVX2,
+    /// [`crate::simd::avx2`]), else the SSE2 one.
+    #[cfg(target_arch = "x86_64")]
+    fn traverse(&self, r: &Rays, l: &mut Lanes, active: u8, query: Query, wide: bool) {
+        if wide {
+            // SAFETY: `wide` is true only where the CPU has AVX2.
+            unsafe { self.traverse_avx2(r, l, active, query) }
+        } else {
+            // SAFETY: SSE2 is part of the x86_64 baseline.
+            unsafe { self.traverse_in::<Sse>(r, l, active, query) }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn traverse_avx2(&self, r: &Rays, l: &mut Lanes, active: u8, query: Query) {
+        // SAFETY: this copy runs only where the CPU has AVX2.
+        unsafe { self.traverse_in::<Avx>(r, l, active, query) }
+    }
+
+    /// Depth first from the root with a stack of `(node, lanes that entered it)`: at each node
+    /// its hit leaf triangles by descending hit-mask bit, then its hit internal children, the
+    /// highest bit first (obvhs's `traverse!` order for the octant).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn traverse_in<V: Lane>(&self, r: &Rays, l: &mut Lanes, active: u8, query: Query) {
+        let mut stack = [(0u32, 0u8); STACK];
+        stack[0] = (0, active);
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (index, lanes) = stack[top];
+            let lanes = lanes & !l.blocked;
+            if lanes == 0 {
+                continue;
+            }
+            let node = &self.cw.nodes[index as usize];
+            let (child_bits8, bit_index8) = node.get_child_and_index_bits(r.oct_inv4);
+            // SAFETY (caller): the CPU has `V`'s instructions.
+            let hit = unsafe { node_lanes::<V>(node, r, &l.t_max, lanes, child_bits8) };
+            // each hit-mask bit's lanes: bits 0–23 leaf triangles, 24–31 internal children
+            let mut bit_lanes = [0u8; 32];
+            let mut union = 0u32;
+            for c in 0..8 {
+                if hit[c] != 0 {
+                    let (bits, at) = (extract_byte64(child_bits8, c), extract_byte64(bit_index8, c));
+                    let mask = bits << at;
+                    union |= mask;
+                    let mut m = mask;
+                    while m != 0 {
+                        bit_lanes[m.trailing_zeros() as usize] |= hit[c];
+                        m &= m - 1;
+                    }
+                }
+            }
+            let union = self.prefetched(node, union);
+            let mut tris = union & 0x00ff_ffff;
+            while tris != 0 {
+                let bit = 31 - tris.leading_zeros();
+                tris &= !(1 << bit);
+                let id = (node.primitive_base_idx + bit) as usize;
+                let mut m = bit_lanes[bit as usize] & !l.blocked;
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if let Some(h) = triangle::intersect_soa(&l.wr[i], &self.tris[id], r.t_min[i], l.t_max[i])
+                    {
+                        match query {
+                            Query::Closest => {
+                                l.t_max[i] = h.t;
+                                l.best[i] = Some((id, h));
+                            }
+                            Query::Any => l.blocked |= 1 << i,
+                        }
+                    }
+                }
+            }
+            // internal children, lowest bit pushed first so that the highest is taken next
+            let mut inner = union & 0xff00_0000;
+            while inner != 0 {
+                let bit = inner.trailing_zeros();
+                inner &= inner - 1;
+                let slot = (bit - 24) ^ (r.oct_inv4 & 0xff);
+                let relative = (node.imask as u32 & !(u32::MAX << slot)).count_ones();
+                stack[top] = (node.child_base_idx + relative, bit_lanes[bit as usize]);
+                top += 1;
+            }
+        }
+    }
+}
+
+impl Lanes {
+    fn new(rays: &[Ray], t_max: &dyn Fn(usize) -> f32) -> Lanes {
+        let n = rays.len();
+        Lanes {
+            wr: std::array::from_fn(|i| WatertightRay::new(&rays[i.min(n - 1)])),
+            t_max: std::array::from_fn(t_max),
+            best: [None; PACKET],
+            blocked: 0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::geometry::mesh::TriangleMesh;
+    use crate::geometry::tessellate::icosphere;
+
+    /// A dyadic `n × n` grid of quads on `z = z0` over `[-1, 1]²`, vertices shared: rays aimed at
+    /// its vertices and edges hit several triangles at the same `t`, so the tests see ties.
+    fn grid(n: u32, z0: f32) -> TriangleMesh {
+        let g = |i: u32| -1.0 + 2.0 * i as f32 / n as f32;
+        let at = |i: u32, j: u32| i * (n + 1) + j;
+        let positions = (0..=n).flat_map(|i| (0..=n).map(move |j| Vec3::new(g(i), g(j), z0))).collect();
+        let mut tris = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+                tris.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
+            }
+        }
+        TriangleMesh::new("grid", positions, None, None, tris).unwrap()
+    }
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn f(&mut self) -> f32 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    fn bits(h: &Option<BvhHit>) -> Option<(Slot, [u32; 9], [u32; 4])> {
+        h.map(|h| {
+            let p = h.positions.map(|v| v.to_array().map(f32::to_bits));
+            let hit = [h.hit.t, h.hit.b[0], h.hit.b[1], h.hit.b[2]].map(f32::to_bits);
+            (h.slot, std::array::from_fn(|k| p[k / 3][k % 3]), hit)
+        })
+    }
+
+    use super::super::Slot;
+
+    #[test]
+    fn every_lane_has_the_bits_of_its_single_ray_traversal() {
+        let bumpy = icosphere(Vec3::new(0.0, 0.0, -0.6), 0.5, 4, |d| 1.0 + 0.1 * (9.0 * d.x).sin());
+        let (floor, wall) = (grid(16, -1.0), grid(8, -0.2));
+        let bvh = MeshBvh::build(&[(0, &bumpy), (1, &floor), (2, &wall)]).0;
+        let mut rng = Lcg(7);
+        let (mut packed, mut hits, mut pruned, mut blocked, mut packets) = (0, 0, 0, 0, 0);
+        for p in 0..3000 {
+            let n = 1 + p % PACKET;
+            // a pinhole (shared origin), or rays from scattered points toward one (shadow rays)
+            let shared = p % 3 != 0;
+            let o0 = Vec3::new(rng.f() - 0.5, rng.f() - 0.5, 2.0 + rng.f());
+            let aim = Vec3::new(rng.f() * 2.0 - 1.0, rng.f() * 2.0 - 1.0, -1.0);
+            // every 5th packet spans the axes' sign changes (ray by ray); some aim at grid vertices
+            let spread = if p % 5 == 0 { 1.5 } else { 0.05 };
+            let rays: Vec<Ray> = (0..n)
+                .map(|i| {
+                    let o = if shared { o0 } else { o0 + Vec3::new(rng.f(), rng.f(), rng.f()) * 0.3 };
+                    let target = if p % 4 == 1 {
+                        // a dyadic vertex of the floor, straight below a dyadic origin
+                        let v = |x: f32| (x * 16.0).round() / 16.0;
+                        let top = Vec3::new(v(o0.x) + i as f32 / 16.0, v(o0.y), 3.0);
+                        return Ray::with_range(top, Vec3::new(0.0, 0.0, -1.0), 0.0, f32::INFINITY);
+                    } else {
+                        aim + Vec3::new(rng.f() - 0.5, rng.f() - 0.5, 0.0) * spread
+                    };
+                    let t_max = if i % 3 == 2 { 1.0 + 2.0 * rng.f() } else { f32::INFINITY };
+                    Ray::with_range(o, (target - o).normalize(), [0.0, 1e-3][i % 2], t_max)
+                })
+                .collect();
+            let t_max: Vec<f32> = rays.iter().map(|r| r.t_max).collect();
+            packed += Rays::new(&rays).is_some() as u32;
+            packets += 1;
+            let (mut out, mut occ) = ([None; PACKET], [false; PACKET]);
+            // the SSE2 copy, then the AVX2 one where the CPU has it
+            let wide = [false, crate::simd::avx2()][p % 2];
+            bvh.intersect_packet_in(&rays, &t_max, &mut out, wide);
+            bvh.occluded_packet_in(&rays, &mut occ, wide);
+            for (i, r) in rays.iter().enumerate() {
+                let single = bvh.intersect(r, r.t_max);
+                assert_eq!(bits(&out[i]), bits(&single), "packet {p}, lane {i} of {n}: {r:?}");
+                assert_eq!(occ[i], bvh.occluded(r), "packet {p}, lane {i} of {n}: {r:?}");
+                hits += single.is_some() as u32;
+                pruned += (single.is_none() && bvh.intersect(r, f32::INFINITY).is_some()) as u32;
+                blocked += occ[i] as u32;
+            }
+        }
+        // the packets really went together, and the rays met every case
+        assert!(packed > packets / 2, "{packed} of {packets} packets traversed together");
+        assert!(
+            hits > 5000 && pruned > 300 && blocked > 5000,
+            "{hits} hits, {pruned} pruned, {blocked} blocked"
+        );
+        assert!(bvh.depth >= 3 && bvh.depth <= MAX_PACKET_DEPTH, "depth {}", bvh.depth);
+    }
+}
