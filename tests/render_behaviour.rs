@@ -238,7 +238,9 @@ fn packet_render(
 /// and 5 (three of them no multiple of the packet width), tiles of 5 px on a 13×7 image
 /// (partial packets at tile ends), a sphere, a plane and a disk (every analytic kind's lanes),
 /// a Monte Carlo mode beside `auto`, and an area light (the path that asks the direct-lighting
-/// integrator about the camera ray first). Colour, coverage and the camera-ray counters agree.
+/// integrator about the camera ray first), and meshes that shadow the scene from two lights
+/// (the packet's shadow rays through the BVH together). Colour, coverage and the camera- and
+/// shadow-ray counters agree.
 #[test]
 fn box_film_is_the_per_sample_mean_whatever_the_packets() {
     let base = ASYM
@@ -259,9 +261,41 @@ transform = [{ scale = [0.8, 0.8, 0.8] }, { rotate = { axis = [1, 0, 0], angle =
 spectrum = "D65"
 radiance_scale = 4
 "#;
-    for (text, spp, mode) in
-        [(&base, 1, "auto"), (&base, 3, "auto"), (&base, 5, "hero:4"), (&base, 4, "auto"), (&area, 3, "auto")]
-    {
+    // meshes (their shadow rays wait for the packet's BVH test) under two lights; the slab
+    // just above the floor hides some of it from both, so that two lights leave one sample's
+    // lit lights
+    let meshes = base.clone()
+        + r#"
+[[lights]]
+type = "point"
+position = [-3, 4, 3]
+spectrum = "D65"
+luminous_scale = 20
+
+[[objects]]
+shape = "cube"
+material = "white"
+transform = [{ scale = 0.4 }, { rotate = { axis = [0, 1, 1], angle = 30 } }, { translate = [0.2, 0.9, 1.2] }]
+
+[[objects]]
+shape = "cube"
+material = "white"
+transform = [{ scale = 0.3 }, { translate = [-1.0, 0.3, 1.4] }]
+
+[[objects]]
+shape = "cube"
+material = "white"
+transform = [{ scale = [0.8, 0.1, 0.5] }, { translate = [0.3, -0.7, 1.5] }]
+"#;
+    for (text, spp, mode) in [
+        (&base, 1, "auto"),
+        (&base, 3, "auto"),
+        (&base, 5, "hero:4"),
+        (&base, 4, "auto"),
+        (&area, 3, "auto"),
+        (&meshes, 4, "auto"),
+        (&meshes, 3, "hero:4"),
+    ] {
         let (sc, out, world, plan) = packet_render(text, spp, mode);
         let ctx = render::integrator::Context::new(&sc, &world, &plan).unwrap();
         let (mut scratch, mut counters) = (ctx.scratch(), prism::render::stats::Counters::default());
@@ -289,6 +323,7 @@ radiance_scale = 4
         assert_eq!(got_alpha, alpha, "{mode}, spp {spp}: coverage");
         assert_eq!(out.stats.camera_rays, counters.camera_rays, "{mode}, spp {spp}");
         assert_eq!(out.stats.camera_hits, counters.camera_hits, "{mode}, spp {spp}");
+        assert_eq!(out.stats.shadow_rays, counters.shadow_rays, "{mode}, spp {spp}");
         assert!(covered > 40, "{mode}, spp {spp}: only {covered} lit pixels");
     }
 }

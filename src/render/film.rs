@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use super::integrator::{CameraSample, Context, LitLight, SampleValue, Seen, Stage};
+use super::integrator::{CameraSample, Context, Deferred, LitLight, SampleValue, Seen, Stage};
 use super::spectral::Scratch;
 use super::stats::Counters;
 use super::{filter_apron, gaussian_weight};
@@ -96,6 +96,8 @@ struct Packets<'c, 'a, T> {
     seen: [Seen; LANES],
     stages: [Stage; LANES],
     lits: [Vec<LitLight>; LANES],
+    /// The packet's shadow rays that wait for the BVH (tested together after the light phase).
+    deferred: Deferred,
     scratch: Scratch,
     counters: Counters,
 }
@@ -110,6 +112,7 @@ impl<'c, 'a, T: Copy> Packets<'c, 'a, T> {
             seen: Default::default(),
             stages: Default::default(),
             lits: Default::default(),
+            deferred: Deferred::default(),
             scratch: ctx.scratch(),
             counters: Counters::default(),
         }
@@ -135,8 +138,12 @@ impl<'c, 'a, T: Copy> Packets<'c, 'a, T> {
         }
         for k in 0..n {
             let (cs, lit) = (&self.packet[k].1, &mut self.lits[k]);
-            self.stages[k] = ctx.light_phase(cs, &self.seen[k], lit, &mut self.scratch, &mut self.counters);
+            self.deferred.sample = k;
+            let defer = Some(&mut self.deferred);
+            self.stages[k] =
+                ctx.light_phase(cs, &self.seen[k], lit, defer, &mut self.scratch, &mut self.counters);
         }
+        ctx.test_deferred(&mut self.deferred, &mut self.lits[..n]);
         for (k, (tag, cs)) in self.packet.drain(..).enumerate() {
             let smp = match self.stages[k] {
                 Stage::Lit { material } => {

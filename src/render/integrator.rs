@@ -29,10 +29,13 @@ use super::stats::{Counters, Stats};
 use crate::error::Error;
 use crate::geometry::{Frame, Hit, World};
 use crate::plan::Plan;
-use crate::scene::{Filter, LightSample, Scene};
+use crate::scene::{Filter, Scene};
 
 mod sample;
+mod shadows;
+
 pub(super) use sample::{CameraSample, Seen, Stage};
+pub(super) use shadows::{Deferred, Shadows};
 
 /// What one sample returns.
 #[derive(Clone, Copy, Debug, Default)]
@@ -174,56 +177,23 @@ impl<'a> Context<'a> {
         &self.surfaces[object]
     }
 
-    /// Whether light `li`, sampled at `hit` as `ls`, is blocked (counting the ray, or its skip).
-    pub(super) fn blocked(&self, hit: &Hit, li: usize, ls: &LightSample, counters: &mut Counters) -> bool {
-        if !self.plan.shadows[hit.object as usize][li] {
-            if self.scene.settings.shadows {
-                counters.skipped_shadow_rays += 1;
-            }
-            return false;
-        }
-        counters.shadow_rays += 1;
-        let moved;
-        let from = match self.terminator_fix(hit).then(|| self.world.terminator_origin(hit)).flatten() {
-            Some(p) => {
-                // Hanika 2021: only the origin moves, above the facet on the implied smooth
-                // surface; its error bound grows by the f32 rounding of the offset point, and
-                // the epsilon step follows the shading normal (the side the light is on)
-                let p_error = hit.p_error + p.abs() * crate::geometry::gamma(4);
-                moved = Hit { p, p_error, ng: hit.ns, ..*hit };
-                &moved
-            }
-            None => hit,
-        };
-        let ray = match ls.p_light {
-            Some(p) => from.spawn_ray_to(p.as_vec3()),
-            None => from.spawn_ray(ls.wi.as_vec3()),
-        };
-        // only what the plan says may block; the surfaces of area lights are opaque too
-        // (`render::emitter_hits`)
-        let among = &self.occluders[hit.object as usize][li];
-        counters.skipped_shadow_tests += among.left_out() as u64;
-        self.world.occluded_among(&ray, among)
-            || super::emitter_hits::emitters_block(self.scene, &self.direct.occluders, &ray)
-    }
-
     /// Whether `hit` takes the shadow terminator fix: the scene asks for it and the object is a
     /// Phong-shaded mesh with vertex normals. Such a hit is lit wherever its shading normal
     /// faces the light (not only its facet), and its shadow rays start at Hanika 2021's point.
-    fn terminator_fix(&self, hit: &Hit) -> bool {
+    pub(super) fn terminator_fix(&self, hit: &Hit) -> bool {
         let phong = self.plan.shading.get(hit.object as usize) == Some(&crate::scene::ShadingMode::Phong);
         self.scene.settings.terminator_offset && phong && self.world.terminator_origin(hit).is_some()
     }
 
     /// The lights reaching surface point `hit` (normals already on the viewer's side) seen from
-    /// `wo`: local directions and `scale·cosθ_i·f_att`. With `shadows` false no shadow rays are
-    /// traced (Gouraud with per-pixel shadows tests them later).
+    /// `wo`: local directions and `scale·cosθ_i·f_att`. With [`Shadows::Skip`] no shadow rays
+    /// are traced (Gouraud with per-pixel shadows tests them later).
     pub(super) fn gather_lights(
         &self,
         hit: &Hit,
         frame: &Frame,
         wo_l: Vec3,
-        shadows: bool,
+        mut shadows: Shadows,
         lit: &mut Vec<LitLight>,
         counters: &mut Counters,
     ) {
@@ -246,7 +216,12 @@ impl<'a> Context<'a> {
             if wi_l.z <= 0.0 {
                 continue;
             }
-            if shadows && self.blocked(hit, li, &ls, counters) {
+            let blocked = match &mut shadows {
+                Shadows::Skip => false,
+                Shadows::Now => self.blocked(hit, li, &ls, counters),
+                Shadows::Defer(d) => self.blocked_or_deferred(hit, li, &ls, lit.len(), Some(d), counters),
+            };
+            if blocked {
                 continue;
             }
             lit.push(LitLight { light: li, wi_l, g: ls.value * wi_l.z as f64, distance: ls.distance });
@@ -309,7 +284,7 @@ impl<'a> Context<'a> {
         let frame = hit.shading_frame();
         let wo_l = frame.to_local(wo);
         let mut lit = Vec::new();
-        self.gather_lights(&hit, &frame, wo_l, true, &mut lit, &mut counters);
+        self.gather_lights(&hit, &frame, wo_l, Shadows::Now, &mut lit, &mut counters);
         let mut f = vec![0.0f32; lambda.len()];
         let brdf = self.plan.brdfs[material].as_ref();
         let delta = brdf.specular_delta();

@@ -21,7 +21,7 @@ use std::sync::OnceLock;
 use glam::{DVec3, Vec2, Vec3};
 
 use super::estimator::{LightQuery, Wavelengths};
-use super::integrator::Context;
+use super::integrator::{Context, Shadows};
 use super::spectral::Scratch;
 use super::stats::Counters;
 use crate::geometry::{Frame, Hit, TriangleMesh, World};
@@ -131,6 +131,7 @@ fn evaluate_point(
     let wo_l = frame.to_local(wo);
     let est = ctx.vertex_estimator();
     let mut lit = std::mem::take(&mut scratch.lit);
+    let shadows = if shadows { Shadows::Now } else { Shadows::Skip };
     ctx.gather_lights(&hit, &frame, wo_l, shadows, &mut lit, counters);
     for l in &lit {
         out[l.light] = l.g

@@ -18,7 +18,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::estimator::Wavelengths;
-use super::integrator::{Context, mirror_meets_sphere};
+use super::integrator::{Context, Shadows, mirror_meets_sphere};
 use super::shading::Surface;
 use super::spectral::Scratch;
 use super::stats::Counters;
@@ -169,7 +169,7 @@ fn sample_bins(
     let frame = hit.shading_frame();
     let wo_l = frame.to_local(wo);
     let mut lit = std::mem::take(&mut st.scratch.lit);
-    ctx.gather_lights(&hit, &frame, wo_l, true, &mut lit, &mut st.counters);
+    ctx.gather_lights(&hit, &frame, wo_l, Shadows::Now, &mut lit, &mut st.counters);
     let pt = LitPoint { material, wo: wo_l, lit: &lit };
     match binner {
         Binner::Exact(pre) => exact_bins(ctx, grid, pre, &pt, &mut st.f, out),

@@ -7,7 +7,7 @@
 
 use glam::{DVec3, Vec3};
 
-use super::{Context, LitLight, SampleValue};
+use super::{Context, Deferred, LitLight, SampleValue, Shadows};
 use crate::geometry::{Frame, Hit, Ray};
 use crate::render::estimator::LightQuery;
 use crate::render::sampler::PixelPattern;
@@ -184,7 +184,7 @@ impl Context<'_> {
         counters: &mut Counters,
     ) -> SampleValue {
         let mut lit = std::mem::take(&mut scratch.lit);
-        let v = match self.light_phase(cs, &seen, &mut lit, scratch, counters) {
+        let v = match self.light_phase(cs, &seen, &mut lit, None, scratch, counters) {
             Stage::Done(v) => v,
             Stage::Lit { material } => self.shade_phase(cs, &seen, material, &lit, scratch, counters),
         };
@@ -203,6 +203,7 @@ impl Context<'_> {
         cs: &CameraSample,
         seen: &Seen,
         lit: &mut Vec<LitLight>,
+        defer: Option<&mut Deferred>,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> Stage {
@@ -230,7 +231,8 @@ impl Context<'_> {
         if !matches!(self.surfaces[object], Surface::Phong) {
             return Stage::Done(self.shade_cached(film, (key, s), view, material, lit, scratch, counters));
         }
-        self.gather_lights(hit, frame, wo_l, true, lit, counters);
+        let shadows = defer.map_or(Shadows::Now, Shadows::Defer);
+        self.gather_lights(hit, frame, wo_l, shadows, lit, counters);
         Stage::Lit { material }
     }
 
@@ -256,7 +258,7 @@ impl Context<'_> {
             let brdf = self.plan.brdfs[material].as_ref();
             let pt = crate::render::direct::ShadingPoint { hit, frame, wo_l, material, brdf, wl: &wl };
             if has_delta {
-                self.gather_lights(hit, frame, wo_l, true, lit, counters);
+                self.gather_lights(hit, frame, wo_l, Shadows::Now, lit, counters);
                 xyz += self.spikes(material, wo_l, lit, &wl, scratch, counters);
                 xyz += self.direct.mirror(self, &pt, scratch, counters);
             }
