@@ -19,7 +19,9 @@
 //! BVH rows (1 thread, CPU time of the calling thread): closest-hit camera rays through the
 //! mesh scene's pixel centres in 16×16 tiles (`World::intersect`, full hit record), shadow rays
 //! from every camera hit to the light (`World::occluded`, any hit), and incoherent rays between
-//! random points around the model.
+//! random points around the model. The camera and shadow rays are also traced in packets of
+//! eight consecutive rays (`World::intersect_packet`, `World::occluded_by_meshes`, as the
+//! renderer's packets are; their answers are checked against the single rays').
 //!
 //! `--bvh-hash` also prints a hash of the bits of every BVH row's answers (hit records and shadow
 //! results), to check that a BVH change finds the same hits.
@@ -286,6 +288,17 @@ fn shadow_pass(world: &prism::geometry::World, hits: &[Hit], light: Vec3) -> usi
 }
 
 #[inline(never)]
+fn shadow_packet_pass(world: &prism::geometry::World, hits: &[Hit], light: Vec3, out: &mut [bool]) -> usize {
+    let all = world.occluders(None);
+    let rays: Vec<Ray> = hits.iter().map(|h| h.spawn_ray_to(light)).collect();
+    world.occluded_by_meshes(&rays, out);
+    for (o, r) in out.iter_mut().zip(&rays) {
+        *o = *o || world.occluded_by_shapes(r, &all);
+    }
+    out.iter().filter(|&&o| o).count()
+}
+
+#[inline(never)]
 fn incoherent_pass(world: &prism::geometry::World, rays: &[Ray]) -> usize {
     rays.iter().filter(|r| world.intersect(r).is_some()).count()
 }
@@ -313,6 +326,11 @@ fn bvh_rows(sc: &Scene, runs: u32) {
     let hits: Vec<Hit> = cam_hits.iter().flatten().copied().collect();
     let light = sc.lights[0].sample(DVec3::ZERO).p_light.expect("a point light").as_vec3();
     let (sr, occ) = ray_rate(hits.len(), runs, || shadow_pass(&world, &hits, light));
+    // the same shadow rays in packets of consecutive camera hits (what the renderer's packets hold)
+    let mut blocked = vec![false; hits.len()];
+    let (spr, socc) = ray_rate(hits.len(), runs, || shadow_packet_pass(&world, &hits, light, &mut blocked));
+    let single: Vec<bool> = hits.iter().map(|h| world.occluded(h, light)).collect();
+    assert_eq!(blocked, single, "packets find the occluders of single rays");
     let mut rng = Lcg(3);
     let random: Vec<Ray> = (0..rays.len())
         .map(|_| {
@@ -331,6 +349,12 @@ fn bvh_rows(sc: &Scene, runs: u32) {
         rays.len()
     );
     println!("| shadow (any hit, {:.1} % occluded) | {} | {sr:.3} |", pct(occ, hits.len()), hits.len());
+    println!(
+        "| shadow, {}-ray packets (any hit, {:.1} % occluded) | {} | {spr:.3} |",
+        prism::geometry::PACKET,
+        pct(socc, hits.len()),
+        hits.len()
+    );
     println!("| incoherent (closest hit, {:.1} % hit) | {} | {rr:.3} |", pct(nr, random.len()), random.len());
     if args().iter().any(|a| a == "--bvh-hash") {
         // the bits of every hit and every shadow answer: equal before and after a BVH change
