@@ -386,12 +386,13 @@ impl MeshBvh {
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     unsafe fn traverse_in<V: Lane>(&self, r: &Rays, l: &mut Lanes, active: u8, query: Query) {
-        let mut stack = [(0u32, 0u8); STACK];
-        stack[0] = (0, active);
+        // entries `node << 8 | lanes` (one word each: the array is cleared as one block)
+        let mut stack = [0u64; STACK];
+        stack[0] = active as u64;
         let mut top = 1;
         while top > 0 {
             top -= 1;
-            let (index, lanes) = stack[top];
+            let (index, lanes) = ((stack[top] >> 8) as u32, stack[top] as u8);
             let lanes = lanes & !l.blocked;
             if lanes == 0 {
                 continue;
@@ -444,7 +445,7 @@ impl MeshBvh {
                 inner &= inner - 1;
                 let slot = (bit - 24) ^ (r.oct_inv4 & 0xff);
                 let relative = (node.imask as u32 & !(u32::MAX << slot)).count_ones();
-                stack[top] = (node.child_base_idx + relative, bit_lanes[bit as usize]);
+                stack[top] = ((node.child_base_idx + relative) as u64) << 8 | bit_lanes[bit as usize] as u64;
                 top += 1;
             }
         }
