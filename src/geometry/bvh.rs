@@ -40,7 +40,8 @@ pub struct MeshBvh {
     tris: Vec<TriangleSoa>,
     /// Where each BVH slot's triangle came from.
     slots: Vec<Slot>,
-    /// Levels from the root (1) to the deepest node.
+    /// Levels from the root (1) to the deepest node (read where packets are traced: x86_64).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     depth: u32,
 }
 

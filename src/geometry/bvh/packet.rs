@@ -16,7 +16,7 @@
 //! architectures than x86_64 (the lanes are written in its SSE2 and AVX instructions).
 
 // (off x86_64 only the ray-by-ray path is compiled in)
-#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code, unused_imports))]
 
 use obvhs::cwbvh::node::{CwBvhNode, extract_byte64};
 
