@@ -138,8 +138,7 @@ impl<'c, 'a, T: Copy> Packets<'c, 'a, T> {
         }
         for k in 0..n {
             let (cs, lit) = (&self.packet[k].1, &mut self.lits[k]);
-            self.deferred.sample = k;
-            let defer = Some(&mut self.deferred);
+            let defer = Some((&mut self.deferred, k));
             self.stages[k] =
                 ctx.light_phase(cs, &self.seen[k], lit, defer, &mut self.scratch, &mut self.counters);
         }

@@ -219,7 +219,9 @@ impl<'a> Context<'a> {
             let blocked = match &mut shadows {
                 Shadows::Skip => false,
                 Shadows::Now => self.blocked(hit, li, &ls, counters),
-                Shadows::Defer(d) => self.blocked_or_deferred(hit, li, &ls, lit.len(), Some(d), counters),
+                Shadows::Defer { queue, sample } => {
+                    self.blocked_or_deferred(hit, li, &ls, lit.len(), Some((&mut **queue, *sample)), counters)
+                }
             };
             if blocked {
                 continue;

@@ -29,11 +29,14 @@ pub const PACKET: usize = 8;
 
 type F = [f32; PACKET];
 
-/// The deepest BVH (root at depth 1) whose traversal fits the packet stack: obvhs's own
-/// single-ray stack holds 32 groups, so a deeper tree is traversed ray by ray.
+/// The deepest BVH (root at depth 1) traversed in packets. A tree of depth D needs D − 1 of the
+/// single-ray traversal's stack entries (one group of pending siblings per level) and obvhs's
+/// stack keeps 31 (a 32nd push overwrites the last), so up to this depth the single-ray answers
+/// the packets reproduce are exact; a deeper tree goes ray by ray.
 pub(super) const MAX_PACKET_DEPTH: u32 = 32;
 
-/// Seven pending siblings per level at most.
+/// The packet stack: a node pops itself and pushes up to eight children, so seven more per
+/// level below the root (7D − 6 entries at depth D, 218 at the deepest).
 const STACK: usize = 7 * MAX_PACKET_DEPTH as usize + 1;
 
 /// The packet's rays as the node test wants them, by coordinate; the signs are the packet's.
@@ -295,11 +298,21 @@ impl MeshBvh {
     /// `(t_min, t_max[i])`), with the same bits, traversed together where their directions share
     /// signs.
     pub fn intersect_packet(&self, rays: &[Ray], t_max: &[f32], out: &mut [Option<BvhHit>]) {
-        self.intersect_packet_in(rays, t_max, out, crate::simd::avx2())
+        // SAFETY: `wide` is set only where the CPU has AVX2.
+        unsafe { self.intersect_packet_in(rays, t_max, out, crate::simd::avx2()) }
     }
 
-    /// [`MeshBvh::intersect_packet`]; `wide`: the AVX2 copy (only where the CPU has AVX2).
-    fn intersect_packet_in(&self, rays: &[Ray], t_max: &[f32], out: &mut [Option<BvhHit>], wide: bool) {
+    /// [`MeshBvh::intersect_packet`]; `wide`: the AVX2 copy.
+    ///
+    /// # Safety
+    /// `wide` only where the CPU has AVX2 ([`crate::simd::avx2`]).
+    unsafe fn intersect_packet_in(
+        &self,
+        rays: &[Ray],
+        t_max: &[f32],
+        out: &mut [Option<BvhHit>],
+        wide: bool,
+    ) {
         let n = rays.len().min(t_max.len()).min(out.len());
         if n == 0 || self.tris.is_empty() {
             out[..n].fill(None);
@@ -308,7 +321,8 @@ impl MeshBvh {
         #[cfg(target_arch = "x86_64")]
         if let Some(r) = self.packed(&rays[..n]) {
             let mut l = Lanes::new(&rays[..n], &|i| t_max[i.min(n - 1)]);
-            self.traverse(&r, &mut l, lanes(n), Query::Closest, wide);
+            // SAFETY (caller): `wide` only where the CPU has AVX2.
+            unsafe { self.traverse(&r, &mut l, lanes(n), Query::Closest, wide) };
             for (o, best) in out[..n].iter_mut().zip(l.best) {
                 *o = best.map(|(id, hit)| BvhHit {
                     slot: self.slots[id],
@@ -326,11 +340,15 @@ impl MeshBvh {
 
     /// [`MeshBvh::occluded`] of each of up to [`PACKET`] rays (`out[i]` for `rays[i]`).
     pub fn occluded_packet(&self, rays: &[Ray], out: &mut [bool]) {
-        self.occluded_packet_in(rays, out, crate::simd::avx2())
+        // SAFETY: `wide` is set only where the CPU has AVX2.
+        unsafe { self.occluded_packet_in(rays, out, crate::simd::avx2()) }
     }
 
-    /// [`MeshBvh::occluded_packet`]; `wide`: the AVX2 copy (only where the CPU has AVX2).
-    fn occluded_packet_in(&self, rays: &[Ray], out: &mut [bool], wide: bool) {
+    /// [`MeshBvh::occluded_packet`]; `wide`: the AVX2 copy.
+    ///
+    /// # Safety
+    /// `wide` only where the CPU has AVX2 ([`crate::simd::avx2`]).
+    unsafe fn occluded_packet_in(&self, rays: &[Ray], out: &mut [bool], wide: bool) {
         let n = rays.len().min(out.len());
         if n == 0 || self.tris.is_empty() {
             out[..n].fill(false);
@@ -339,7 +357,8 @@ impl MeshBvh {
         #[cfg(target_arch = "x86_64")]
         if let Some(r) = self.packed(&rays[..n]) {
             let mut l = Lanes::new(&rays[..n], &|i| rays[i.min(n - 1)].t_max);
-            self.traverse(&r, &mut l, lanes(n), Query::Any, wide);
+            // SAFETY (caller): `wide` only where the CPU has AVX2.
+            unsafe { self.traverse(&r, &mut l, lanes(n), Query::Any, wide) };
             for (i, o) in out[..n].iter_mut().enumerate() {
                 *o = l.blocked >> i & 1 != 0;
             }
@@ -360,12 +379,14 @@ impl MeshBvh {
             .flatten()
     }
 
-    /// The traversal: its AVX2 copy if `wide` (which callers set only where the CPU has AVX2,
-    /// [`crate::simd::avx2`]), else the SSE2 one.
+    /// The traversal: its AVX2 copy if `wide`, else the SSE2 one.
+    ///
+    /// # Safety
+    /// `wide` only where the CPU has AVX2 ([`crate::simd::avx2`]).
     #[cfg(target_arch = "x86_64")]
-    fn traverse(&self, r: &Rays, l: &mut Lanes, active: u8, query: Query, wide: bool) {
+    unsafe fn traverse(&self, r: &Rays, l: &mut Lanes, active: u8, query: Query, wide: bool) {
         if wide {
-            // SAFETY: `wide` is true only where the CPU has AVX2.
+            // SAFETY (caller): the CPU has AVX2.
             unsafe { self.traverse_avx2(r, l, active, query) }
         } else {
             // SAFETY: SSE2 is part of the x86_64 baseline.
@@ -465,100 +486,4 @@ impl Lanes {
 }
 
 #[cfg(test)]
-mod tests {
-    use glam::Vec3;
-
-    use super::*;
-    use crate::geometry::mesh::TriangleMesh;
-    use crate::geometry::tessellate::icosphere;
-
-    /// A dyadic `n × n` grid of quads on `z = z0` over `[-1, 1]²`, vertices shared: rays aimed at
-    /// its vertices and edges hit several triangles at the same `t`, so the tests see ties.
-    fn grid(n: u32, z0: f32) -> TriangleMesh {
-        let g = |i: u32| -1.0 + 2.0 * i as f32 / n as f32;
-        let at = |i: u32, j: u32| i * (n + 1) + j;
-        let positions = (0..=n).flat_map(|i| (0..=n).map(move |j| Vec3::new(g(i), g(j), z0))).collect();
-        let mut tris = Vec::new();
-        for i in 0..n {
-            for j in 0..n {
-                let q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
-                tris.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
-            }
-        }
-        TriangleMesh::new("grid", positions, None, None, tris).unwrap()
-    }
-
-    struct Lcg(u64);
-    impl Lcg {
-        fn f(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
-        }
-    }
-
-    fn bits(h: &Option<BvhHit>) -> Option<(Slot, [u32; 9], [u32; 4])> {
-        h.map(|h| {
-            let p = h.positions.map(|v| v.to_array().map(f32::to_bits));
-            let hit = [h.hit.t, h.hit.b[0], h.hit.b[1], h.hit.b[2]].map(f32::to_bits);
-            (h.slot, std::array::from_fn(|k| p[k / 3][k % 3]), hit)
-        })
-    }
-
-    use super::super::Slot;
-
-    #[test]
-    fn every_lane_has_the_bits_of_its_single_ray_traversal() {
-        let bumpy = icosphere(Vec3::new(0.0, 0.0, -0.6), 0.5, 4, |d| 1.0 + 0.1 * (9.0 * d.x).sin());
-        let (floor, wall) = (grid(16, -1.0), grid(8, -0.2));
-        let bvh = MeshBvh::build(&[(0, &bumpy), (1, &floor), (2, &wall)]).0;
-        let mut rng = Lcg(7);
-        let (mut packed, mut hits, mut pruned, mut blocked, mut packets) = (0, 0, 0, 0, 0);
-        for p in 0..3000 {
-            let n = 1 + p % PACKET;
-            // a pinhole (shared origin), or rays from scattered points toward one (shadow rays)
-            let shared = p % 3 != 0;
-            let o0 = Vec3::new(rng.f() - 0.5, rng.f() - 0.5, 2.0 + rng.f());
-            let aim = Vec3::new(rng.f() * 2.0 - 1.0, rng.f() * 2.0 - 1.0, -1.0);
-            // every 5th packet spans the axes' sign changes (ray by ray); some aim at grid vertices
-            let spread = if p % 5 == 0 { 1.5 } else { 0.05 };
-            let rays: Vec<Ray> = (0..n)
-                .map(|i| {
-                    let o = if shared { o0 } else { o0 + Vec3::new(rng.f(), rng.f(), rng.f()) * 0.3 };
-                    let target = if p % 4 == 1 {
-                        // a dyadic vertex of the floor, straight below a dyadic origin
-                        let v = |x: f32| (x * 16.0).round() / 16.0;
-                        let top = Vec3::new(v(o0.x) + i as f32 / 16.0, v(o0.y), 3.0);
-                        return Ray::with_range(top, Vec3::new(0.0, 0.0, -1.0), 0.0, f32::INFINITY);
-                    } else {
-                        aim + Vec3::new(rng.f() - 0.5, rng.f() - 0.5, 0.0) * spread
-                    };
-                    let t_max = if i % 3 == 2 { 1.0 + 2.0 * rng.f() } else { f32::INFINITY };
-                    Ray::with_range(o, (target - o).normalize(), [0.0, 1e-3][i % 2], t_max)
-                })
-                .collect();
-            let t_max: Vec<f32> = rays.iter().map(|r| r.t_max).collect();
-            packed += Rays::new(&rays).is_some() as u32;
-            packets += 1;
-            let (mut out, mut occ) = ([None; PACKET], [false; PACKET]);
-            // the SSE2 copy, then the AVX2 one where the CPU has it
-            let wide = [false, crate::simd::avx2()][p % 2];
-            bvh.intersect_packet_in(&rays, &t_max, &mut out, wide);
-            bvh.occluded_packet_in(&rays, &mut occ, wide);
-            for (i, r) in rays.iter().enumerate() {
-                let single = bvh.intersect(r, r.t_max);
-                assert_eq!(bits(&out[i]), bits(&single), "packet {p}, lane {i} of {n}: {r:?}");
-                assert_eq!(occ[i], bvh.occluded(r), "packet {p}, lane {i} of {n}: {r:?}");
-                hits += single.is_some() as u32;
-                pruned += (single.is_none() && bvh.intersect(r, f32::INFINITY).is_some()) as u32;
-                blocked += occ[i] as u32;
-            }
-        }
-        // the packets really went together, and the rays met every case
-        assert!(packed > packets / 2, "{packed} of {packets} packets traversed together");
-        assert!(
-            hits > 5000 && pruned > 300 && blocked > 5000,
-            "{hits} hits, {pruned} pruned, {blocked} blocked"
-        );
-        assert!(bvh.depth >= 3 && bvh.depth <= MAX_PACKET_DEPTH, "depth {}", bvh.depth);
-    }
-}
+mod tests;

@@ -203,7 +203,7 @@ impl Context<'_> {
         cs: &CameraSample,
         seen: &Seen,
         lit: &mut Vec<LitLight>,
-        defer: Option<&mut Deferred>,
+        defer: Option<(&mut Deferred, usize)>,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> Stage {
@@ -231,7 +231,7 @@ impl Context<'_> {
         if !matches!(self.surfaces[object], Surface::Phong) {
             return Stage::Done(self.shade_cached(film, (key, s), view, material, lit, scratch, counters));
         }
-        let shadows = defer.map_or(Shadows::Now, Shadows::Defer);
+        let shadows = defer.map_or(Shadows::Now, |(queue, sample)| Shadows::Defer { queue, sample });
         self.gather_lights(hit, frame, wo_l, shadows, lit, counters);
         Stage::Lit { material }
     }

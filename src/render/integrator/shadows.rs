@@ -23,16 +23,15 @@ pub enum Shadows<'d> {
     Skip,
     /// Each at once ([`Context::blocked`]).
     Now,
-    /// The BVH tests later, with the packet's others ([`Context::test_deferred`]).
-    Defer(&'d mut Deferred),
+    /// The BVH tests later, with the packet's others ([`Context::test_deferred`]), for the
+    /// packet's sample `sample`.
+    Defer { queue: &'d mut Deferred, sample: usize },
 }
 
 /// Shadow rays of a packet's samples waiting for their mesh test, with the lit light each
 /// one decides.
 #[derive(Debug, Default)]
 pub struct Deferred {
-    /// The sample (index into the packet) gathering lights now.
-    pub sample: usize,
     rays: Vec<Ray>,
     /// Per ray: (light, sample, index of its entry in the sample's lit lights).
     owners: Vec<(usize, usize, usize)>,
@@ -84,16 +83,17 @@ impl Context<'_> {
         self.blocked_or_deferred(hit, li, ls, 0, None, counters)
     }
 
-    /// [`Context::blocked`], except that with `defer` a ray that must go through the BVH and
-    /// is not blocked by an analytic shape is queued (for the light that will be entry `entry`
-    /// of the sample's lit lights) and counts as not blocked until [`Context::test_deferred`].
+    /// [`Context::blocked`], except that with `defer` (the queue, the packet's sample) a ray
+    /// that must go through the BVH and is not blocked by an analytic shape is queued (for the
+    /// light that will be entry `entry` of the sample's lit lights) and counts as not blocked
+    /// until [`Context::test_deferred`].
     pub(super) fn blocked_or_deferred(
         &self,
         hit: &Hit,
         li: usize,
         ls: &LightSample,
         entry: usize,
-        defer: Option<&mut Deferred>,
+        defer: Option<(&mut Deferred, usize)>,
         counters: &mut Counters,
     ) -> bool {
         let Some(ray) = self.shadow_ray(hit, li, ls, counters) else {
@@ -102,11 +102,11 @@ impl Context<'_> {
         // only what the plan says may block; the surfaces of area lights are opaque too
         let among = &self.occluders[hit.object as usize][li];
         match defer {
-            Some(d) if among.meshes() && ray.is_valid() => {
+            Some((d, sample)) if among.meshes() && ray.is_valid() => {
                 if self.world.occluded_by_shapes(&ray, among) {
                     return true;
                 }
-                d.owners.push((li, d.sample, entry));
+                d.owners.push((li, sample, entry));
                 d.rays.push(ray);
                 false
             }
@@ -140,7 +140,8 @@ impl Context<'_> {
         // last queued first: a sample's entries were queued in increasing order
         for i in (0..n).rev() {
             if d.blocked[i] {
-                let (_, sample, entry) = d.owners[i];
+                let (light, sample, entry) = d.owners[i];
+                debug_assert_eq!(lits[sample][entry].light, light, "the lit lights changed while queued");
                 lits[sample].remove(entry);
             }
         }
