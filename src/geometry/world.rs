@@ -211,6 +211,8 @@ impl World {
         };
         let mut t_max = std::array::from_fn(|i| lane(i).t_max);
         let best = packet::closest(&q, &mut t_max);
+        // a camera packet is one BVH packet
+        const _: () = assert!(packet::LANES <= PACKET);
         let mut meshes = [None; packet::LANES];
         if let Some(bvh) = &self.bvh {
             bvh.intersect_packet(rays, &t_max, &mut meshes);
