@@ -11,8 +11,9 @@
 //! * [`World`]: the aggregate the renderer queries: closest hit ([`World::intersect`]) and
 //!   shadow rays ([`World::occluded`] toward a point, [`World::occluded_dir`] along a direction).
 //!   Mesh triangles share one obvhs CWBVH, built only when the scene has meshes;
-//!   [`World::intersect_packet`] answers up to four rays from one origin at once, the analytic
-//!   shapes solved one ray per SIMD lane ([`packet`]) with the bits of one query per ray;
+//!   [`World::intersect_packet`] answers up to eight rays from one origin at once, the analytic
+//!   shapes solved and their hit records built one ray per SIMD lane ([`packet`]), the meshes
+//!   through the BVH as one packet, with the bits of one query per ray;
 //! * helpers for shading: [`face_normal`], [`centroid`], [`interpolate`],
 //!   [`perspective_correct`], [`barycentric`].
 //!

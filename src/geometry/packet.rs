@@ -17,7 +17,10 @@
 
 use glam::{DMat4, DVec3};
 
+use super::hit::{Hit, HitNeeds};
 use super::shape::{AnalyticShape, ShapeKind};
+
+mod records;
 
 /// Rays per packet: eight, so that a packet's samples give the out-of-order core enough independent
 /// work in each phase of their shading (`render::integrator::sample`; four measured about 6 %
@@ -192,6 +195,38 @@ pub(super) fn closest(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
 #[target_feature(enable = "avx2")]
 fn closest_avx2(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
     closest_lanes_in::<true>(q, t_max)
+}
+
+/// Per lane `i` with `pick[i]`, `out[i]` = the record [`AnalyticShape::hit_object`] gives its
+/// closest root `best[i]` (`records::records_lanes`), with the widest instructions this CPU has.
+pub(super) fn records(
+    shapes: &[(u32, AnalyticShape)],
+    origins: &[DVec3],
+    best: &Closest,
+    pick: [bool; LANES],
+    needs: HitNeeds,
+    out: &mut [Option<Hit>],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::avx2() {
+        // SAFETY: `simd::avx2` holds only where the CPU has AVX2, all `records_avx2` requires.
+        return unsafe { records_avx2(shapes, origins, best, pick, needs, out) };
+    }
+    records::records_lanes::<false>(shapes, origins, best, pick, needs, out)
+}
+
+/// [`records`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn records_avx2(
+    shapes: &[(u32, AnalyticShape)],
+    origins: &[DVec3],
+    best: &Closest,
+    pick: [bool; LANES],
+    needs: HitNeeds,
+    out: &mut [Option<Hit>],
+) {
+    records::records_lanes::<true>(shapes, origins, best, pick, needs, out)
 }
 
 /// [`sphere_lanes`] four lanes to a 256-bit register, the same IEEE operations in the same

@@ -86,6 +86,11 @@ impl AnalyticShape {
         self
     }
 
+    /// Whether the front side is turned around ([`Self::flipped`]).
+    pub fn is_flipped(&self) -> bool {
+        self.flip
+    }
+
     /// The object-to-world transform.
     pub fn to_world(&self) -> &Transform {
         &self.to_world
@@ -198,42 +203,26 @@ impl AnalyticShape {
     /// solved): the same bits, without transforming the ray again.
     pub fn hit_object(&self, o: DVec3, d: DVec3, t: f64, object: u32, needs: HitNeeds) -> Hit {
         let mut p = o + d * t;
-        let (n, uv, dpdu) = match self.kind {
+        let (n, dpdu) = match self.kind {
             ShapeKind::Sphere => {
                 p /= p.length(); // back onto the surface
-                let uv = if needs.uv {
-                    let phi = p.y.atan2(p.x);
-                    let phi = if phi < 0.0 { phi + TAU } else { phi };
-                    let theta = p.z.clamp(-1.0, 1.0).acos();
-                    (phi / TAU, theta / PI)
-                } else {
-                    (0.0, 0.0)
-                };
-                (p, uv, DVec3::new(-p.y, p.x, 0.0) * TAU)
+                (p, DVec3::new(-p.y, p.x, 0.0) * TAU)
             }
             ShapeKind::Rectangle => {
                 p.z = 0.0;
-                let uv = if needs.uv { (0.5 * p.x + 0.5, 0.5 * p.y + 0.5) } else { (0.0, 0.0) };
-                (DVec3::Z, uv, DVec3::new(2.0, 0.0, 0.0))
+                (DVec3::Z, DVec3::new(2.0, 0.0, 0.0))
             }
             ShapeKind::Disk => {
                 p.z = 0.0;
                 let r = p.x.hypot(p.y);
-                let uv = if needs.uv {
-                    let phi = p.y.atan2(p.x);
-                    let phi = if phi < 0.0 { phi + TAU } else { phi };
-                    (r, phi / TAU)
-                } else {
-                    (0.0, 0.0)
-                };
-                let dpdu = if r > 0.0 { DVec3::new(p.x / r, p.y / r, 0.0) } else { DVec3::X };
-                (DVec3::Z, uv, dpdu)
+                (DVec3::Z, if r > 0.0 { DVec3::new(p.x / r, p.y / r, 0.0) } else { DVec3::X })
             }
             ShapeKind::Plane => {
                 p.z = 0.0;
-                (DVec3::Z, if needs.uv { (p.x, p.y) } else { (0.0, 0.0) }, DVec3::X)
+                (DVec3::Z, DVec3::X)
             }
         };
+        let uv = if needs.uv { object_uv(self.kind, p) } else { (0.0, 0.0) };
         let m = self.to_world.matrix();
         let pw = m.transform_point3(p);
         // |M| |p| + |translation|: the scale of the f64 work, for the f64 allowance.
@@ -271,6 +260,21 @@ impl AnalyticShape {
     }
 }
 
+/// Mitsuba 3's (u, v) of the point `p` on `kind`'s canonical surface (already projected onto it):
+/// sphere `(φ/2π, θ/π)`, rectangle `((x+1)/2, (y+1)/2)`, disk `(r, φ/2π)`, plane `(x, y)`.
+pub(super) fn object_uv(kind: ShapeKind, p: DVec3) -> (f64, f64) {
+    let phi = || {
+        let phi = p.y.atan2(p.x);
+        (if phi < 0.0 { phi + TAU } else { phi }) / TAU
+    };
+    match kind {
+        ShapeKind::Sphere => (phi(), p.z.clamp(-1.0, 1.0).acos() / PI),
+        ShapeKind::Rectangle => (0.5 * p.x + 0.5, 0.5 * p.y + 0.5),
+        ShapeKind::Disk => (p.x.hypot(p.y), phi()),
+        ShapeKind::Plane => (p.x, p.y),
+    }
+}
+
 /// Whether the unit-sphere quadratic of `o + t·d` (`a = |d|²`, `b = o·d`) surely has no root in
 /// `t > t_min`, decided without the division and square roots of its solution, so that
 /// [`AnalyticShape::intersect_object`] would return `None` for it anyway (the same result for
@@ -297,7 +301,7 @@ fn sphere_surely_missed(o: DVec3, a: f64, b: f64, t_min: f64) -> bool {
 }
 
 /// Rounding an f64 to f32: relative error at most 2⁻²⁴.
-const MACHINE_EPSILON_F64_TO_F32: f64 = 1.0 / 16_777_216.0;
+pub(super) const MACHINE_EPSILON_F64_TO_F32: f64 = 1.0 / 16_777_216.0;
 
 /// Orthonormal x, y around unit `n` (Duff et al. 2017), in f64.
 fn onb64(n: DVec3) -> (DVec3, DVec3) {

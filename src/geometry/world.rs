@@ -182,8 +182,8 @@ impl World {
     /// [`World::intersect_from`] of each ray (`out[i]` for `rays[i]`, as many as both slices
     /// have; the same bits), [`packet::LANES`] rays at a time: where every ray of a packet is
     /// valid and starts at `origin.o`, the analytic shapes are solved for all of them at once,
-    /// one ray per SIMD lane ([`packet`]), and only the closest hit of each builds its record;
-    /// otherwise ray by ray.
+    /// one ray per SIMD lane ([`packet`]), and only the closest hit of each builds its record,
+    /// the lanes' analytic records together (`packet::records`); otherwise ray by ray.
     pub fn intersect_packet(&self, rays: &[Ray], origin: &SharedOrigin, out: &mut [Option<Hit>]) {
         if rays.len() > packet::LANES || out.len() > packet::LANES {
             for (r, o) in rays.chunks(packet::LANES).zip(out.chunks_mut(packet::LANES)) {
@@ -217,9 +217,15 @@ impl World {
         if let Some(bvh) = &self.bvh {
             bvh.intersect_packet(rays, &t_max, &mut meshes);
         }
+        // the analytic records of the lanes no mesh triangle is nearer for, built together
+        let mesh_nearer = |i: usize| self.mesh_nearer(meshes[i], best[i].map(|b| b.0));
+        let pick = std::array::from_fn(|i| i < n && best[i].is_some() && !mesh_nearer(i));
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.closest_of(meshes[i], best[i].map(|(t, k, d)| (t, k, origin.objects[k], d)));
+            if !pick[i] {
+                *o = self.closest_of(meshes[i], None);
+            }
         }
+        packet::records(&self.analytic, &origin.objects, &best, pick, self.needs, out);
     }
 
     /// [`World::intersect`] with the analytic shapes' object-space origins given, if known.
@@ -254,11 +260,21 @@ impl World {
         self.closest_of(self.bvh.as_ref().and_then(|b| b.intersect(ray, t_max)), best)
     }
 
+    /// Whether the BVH's closest hit `mesh` is the one [`World::closest_of`] takes over the
+    /// analytic root at `best_t`.
+    #[inline(always)]
+    fn mesh_nearer(&self, mesh: Option<BvhHit>, best_t: Option<f64>) -> bool {
+        mesh.is_some_and(|bh| {
+            best_t.is_none_or(|bt| (bh.hit.t as f64) < bt)
+                && matches!(self.shapes.get(bh.slot.object as usize), Some(Shape::Mesh(_)))
+        })
+    }
+
     /// [`World::closest_hit`] given the BVH's closest hit in that range.
     #[inline(always)]
     fn closest_of(&self, mesh: Option<BvhHit>, best: Option<(f64, usize, DVec3, DVec3)>) -> Option<Hit> {
-        if let Some(bh) = mesh
-            && best.is_none_or(|(bt, ..)| (bh.hit.t as f64) < bt)
+        if self.mesh_nearer(mesh, best.map(|b| b.0))
+            && let Some(bh) = mesh
             && let Some(Shape::Mesh(m)) = self.shapes.get(bh.slot.object as usize)
         {
             return Some(mesh_hit(m, &bh));
