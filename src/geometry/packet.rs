@@ -215,7 +215,7 @@ pub(super) fn records(
     records::records_lanes::<false>(shapes, origins, best, pick, needs, out)
 }
 
-/// [`records`] compiled for AVX2.
+/// [`records()`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn records_avx2(

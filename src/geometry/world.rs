@@ -438,7 +438,8 @@ mod tests {
             assert_eq!(twice[n..], out[..]);
             for (r, got) in rays.iter().zip(&out) {
                 let want = world.intersect_from(r, &shared);
-                assert_eq!(*got, want, "packet {i}, ray {r:?}");
+                // as text, so that −0 and +0 differ
+                assert_eq!(format!("{got:?}"), format!("{want:?}"), "packet {i}, ray {r:?}");
                 if let Some(h) = want {
                     hits += 1;
                     objects[h.object as usize] += 1;

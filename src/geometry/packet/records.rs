@@ -28,8 +28,10 @@ struct Points {
 /// Per lane `i` with `pick[i]`, `out[i]` = the record `shapes[k].1.hit_object(origins[k], d, t,
 /// object, needs)` of its closest root `best[i] = Some((t, k, d))`; other lanes are left as
 /// they are.
+///
+/// `WIDE` takes the AVX2 intrinsics: only from `packet::records_avx2`, whose CPU has AVX2.
 #[inline(always)]
-pub(in crate::geometry) fn records_lanes<const WIDE: bool>(
+pub(super) fn records_lanes<const WIDE: bool>(
     shapes: &[(u32, AnalyticShape)],
     origins: &[DVec3],
     best: &Closest,
@@ -139,7 +141,7 @@ fn world_records(shape: &AnalyticShape, pts: &Points) -> Rounded {
     let [px, py, pz] = &pts.p;
     let cols = [m.x_axis, m.y_axis, m.z_axis, m.w_axis].map(|c| c.truncate().to_array());
     let rows = [a.x_axis, a.y_axis, a.z_axis].map(|r| r.truncate().to_array());
-    let sign = if shape.is_flipped() { -1.0 } else { 1.0 };
+    let flip = shape.is_flipped();
     let mut w = Rounded::ZERO;
     for i in 0..LANES {
         let ([nx, ny, nz], [ux, uy, uz]) = (pts.n.map(|v| v[i]), pts.dpdu.map(|v| v[i]));
@@ -148,15 +150,18 @@ fn world_records(shape: &AnalyticShape, pts: &Points) -> Rounded {
         let recip = 1.0 / ((ng[0] * ng[0] + ng[1] * ng[1]) + ng[2] * ng[2]).sqrt();
         for c in 0..3 {
             let [x, y, z, t] = [cols[0][c], cols[1][c], cols[2][c], cols[3][c]];
-            // glam's transform_point3: ((x_axis·p_x + y_axis·p_y) + z_axis·p_z) + w_axis
-            let pw = ((x * px[i] + y * py[i]) + z * pz[i]) + t;
+            // glam's transform_point3, its operands in its order (NaNs propagate alike):
+            // w_axis + (z_axis·p_z + (y_axis·p_y + x_axis·p_x))
+            let pw = t + (z * pz[i] + (y * py[i] + x * px[i]));
             // |M| |p| + |translation|, the columns added in order, then the bound
             let scale = ((t.abs() + x.abs() * (px[i].abs() + 1.0)) + y.abs() * (py[i].abs() + 1.0))
                 + z.abs() * (pz[i].abs() + 1.0);
             w.p[c][i] = pw as f32;
             w.err[c][i] = ((pw.abs() * ROUNDING + scale * 1e-14) as f32).next_up();
-            w.ng[c][i] = (ng[c] * recip * sign) as f32;
-            w.dpdu[c][i] = ((x * ux + y * uy) + z * uz) as f32;
+            let n = ng[c] * recip;
+            w.ng[c][i] = (if flip { -n } else { n }) as f32;
+            // glam's transform_vector3: z_axis·u_z + (y_axis·u_y + x_axis·u_x)
+            w.dpdu[c][i] = (z * uz + (y * uy + x * ux)) as f32;
         }
     }
     w
@@ -172,7 +177,8 @@ fn world_records_avx2(shape: &AnalyticShape, pts: &Points) -> Rounded {
     let (m, a) = (shape.to_world().matrix(), shape.to_world().inverse_matrix());
     let cols = [m.x_axis, m.y_axis, m.z_axis, m.w_axis].map(|c| c.truncate().to_array());
     let rows = [a.x_axis, a.y_axis, a.z_axis].map(|r| r.truncate().to_array());
-    let sign = _mm256_set1_pd(if shape.is_flipped() { -1.0 } else { 1.0 });
+    // the sign bit a flipped shape's normal changes (negation, as the scalar `-ng`)
+    let flip = _mm256_set1_pd(if shape.is_flipped() { -0.0 } else { 0.0 });
     let (one, abs_mask) = (_mm256_set1_pd(1.0), _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)));
     let (mul, add) = (|x, y| _mm256_mul_pd(x, y), |x, y| _mm256_add_pd(x, y));
     let abs = |x| _mm256_and_pd(x, abs_mask);
@@ -192,7 +198,7 @@ fn world_records_avx2(shape: &AnalyticShape, pts: &Points) -> Rounded {
             let recip = _mm256_div_pd(one, len);
             for c in 0..3 {
                 let [x, y, z, t] = [cols[0][c], cols[1][c], cols[2][c], cols[3][c]].map(splat);
-                let pw = add(add(add(mul(x, px), mul(y, py)), mul(z, pz)), t);
+                let pw = add(t, add(mul(z, pz), add(mul(y, py), mul(x, px))));
                 let scale = add(
                     add(add(abs(t), mul(abs(x), add(abs(px), one))), mul(abs(y), add(abs(py), one))),
                     mul(abs(z), add(abs(pz), one)),
@@ -200,8 +206,8 @@ fn world_records_avx2(shape: &AnalyticShape, pts: &Points) -> Rounded {
                 st(&mut w.p[c], pw);
                 let err = _mm256_cvtpd_ps(add(mul(abs(pw), splat(ROUNDING)), mul(scale, splat(1e-14))));
                 _mm_storeu_ps(w.err[c].as_mut_ptr().add(g), next_up_avx2(err));
-                st(&mut w.ng[c], mul(mul(ng[c], recip), sign));
-                st(&mut w.dpdu[c], add(add(mul(x, ux), mul(y, uy)), mul(z, uz)));
+                st(&mut w.ng[c], _mm256_xor_pd(mul(ng[c], recip), flip));
+                st(&mut w.dpdu[c], add(mul(z, uz), add(mul(y, uy), mul(x, ux))));
             }
         }
     }
@@ -287,6 +293,8 @@ mod tests {
             }
         }
         shapes.push((40, AnalyticShape::sphere(Vec3::new(0.0, 0.0, -3.0), 1.0).unwrap()));
+        // the eye at the centre of this one: at t = 0 its point, normal and tangent are NaN
+        shapes.push((41, AnalyticShape::sphere(Vec3::new(0.2, 2.0, 6.0), 0.5).unwrap().flipped(true)));
         let origins: Vec<DVec3> =
             shapes.iter().map(|(_, s)| s.object_origin(Vec3::new(0.2, 2.0, 6.0))).collect();
         let sentinel = Some(shapes[0].1.hit_object(DVec3::X, DVec3::Y, 0.5, 99, HitNeeds::ALL));
