@@ -197,36 +197,33 @@ fn closest_avx2(q: &Query, t_max: &mut [f32; LANES]) -> Closest {
     closest_lanes_in::<true>(q, t_max)
 }
 
-/// Per lane `i` with `pick[i]`, `out[i]` = the record [`AnalyticShape::hit_object`] gives its
-/// closest root `best[i]` (`records::records_lanes`), with the widest instructions this CPU has.
-pub(super) fn records(
-    shapes: &[(u32, AnalyticShape)],
-    origins: &[DVec3],
-    best: &Closest,
-    pick: [bool; LANES],
-    needs: HitNeeds,
-    out: &mut [Option<Hit>],
-) {
+/// The lanes whose records [`records()`] builds: per lane `i` with `pick[i]`, the closest root
+/// `best[i] = Some((t, k, d))` on `shapes[k]` (object-space origin `origins[k]`), with the parts
+/// of the record `needs` asks for.
+pub(super) struct Picked<'a> {
+    pub shapes: &'a [(u32, AnalyticShape)],
+    pub origins: &'a [DVec3],
+    pub best: &'a Closest,
+    pub pick: [bool; LANES],
+    pub needs: HitNeeds,
+}
+
+/// Each picked lane's record `out[i]`, the one [`AnalyticShape::hit_object`] gives its closest
+/// root (`records::records_lanes`), with the widest instructions this CPU has.
+pub(super) fn records(p: &Picked, out: &mut [Option<Hit>]) {
     #[cfg(target_arch = "x86_64")]
     if crate::simd::avx2() {
         // SAFETY: `simd::avx2` holds only where the CPU has AVX2, all `records_avx2` requires.
-        return unsafe { records_avx2(shapes, origins, best, pick, needs, out) };
+        return unsafe { records_avx2(p, out) };
     }
-    records::records_lanes::<false>(shapes, origins, best, pick, needs, out)
+    records::records_lanes::<false>(p, out)
 }
 
 /// [`records()`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn records_avx2(
-    shapes: &[(u32, AnalyticShape)],
-    origins: &[DVec3],
-    best: &Closest,
-    pick: [bool; LANES],
-    needs: HitNeeds,
-    out: &mut [Option<Hit>],
-) {
-    records::records_lanes::<true>(shapes, origins, best, pick, needs, out)
+fn records_avx2(p: &Picked, out: &mut [Option<Hit>]) {
+    records::records_lanes::<true>(p, out)
 }
 
 /// [`sphere_lanes`] four lanes to a 256-bit register, the same IEEE operations in the same

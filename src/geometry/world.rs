@@ -225,7 +225,14 @@ impl World {
                 *o = self.closest_of(meshes[i], None);
             }
         }
-        packet::records(&self.analytic, &origin.objects, &best, pick, self.needs, out);
+        let picked = packet::Picked {
+            shapes: &self.analytic,
+            origins: &origin.objects,
+            best: &best,
+            pick,
+            needs: self.needs,
+        };
+        packet::records(&picked, out);
     }
 
     /// [`World::intersect`] with the analytic shapes' object-space origins given, if known.

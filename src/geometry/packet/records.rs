@@ -14,8 +14,8 @@ use std::f64::consts::TAU;
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::{Closest, F, LANES, lanes};
-use crate::geometry::hit::{Hit, HitNeeds};
+use super::{F, LANES, Picked, lanes};
+use crate::geometry::hit::Hit;
 use crate::geometry::shape::{AnalyticShape, MACHINE_EPSILON_F64_TO_F32, ShapeKind, object_uv};
 
 /// The lanes' object-space points and their normals and tangents there, by coordinate.
@@ -25,20 +25,14 @@ struct Points {
     dpdu: [F; 3],
 }
 
-/// Per lane `i` with `pick[i]`, `out[i]` = the record `shapes[k].1.hit_object(origins[k], d, t,
-/// object, needs)` of its closest root `best[i] = Some((t, k, d))`; other lanes are left as
-/// they are.
+/// Per lane `i` with `p.pick[i]`, `out[i]` = the record `shapes[k].1.hit_object(origins[k], d,
+/// t, object, needs)` of its closest root `p.best[i] = Some((t, k, d))`; other lanes are left
+/// as they are.
 ///
 /// `WIDE` takes the AVX2 intrinsics: only from `packet::records_avx2`, whose CPU has AVX2.
 #[inline(always)]
-pub(super) fn records_lanes<const WIDE: bool>(
-    shapes: &[(u32, AnalyticShape)],
-    origins: &[DVec3],
-    best: &Closest,
-    pick: [bool; LANES],
-    needs: HitNeeds,
-    out: &mut [Option<Hit>],
-) {
+pub(super) fn records_lanes<const WIDE: bool>(p: &Picked, out: &mut [Option<Hit>]) {
+    let Picked { shapes, origins, best, pick, needs } = *p;
     let mut left: [Option<usize>; LANES] = [None; LANES];
     for i in 0..LANES.min(out.len()) {
         if pick[i] {
@@ -256,6 +250,8 @@ mod tests {
     use glam::{DVec3, Vec3};
 
     use super::*;
+    use crate::geometry::hit::HitNeeds;
+    use crate::geometry::packet::Closest;
     use crate::geometry::shape::tests::unit_stream as stream;
     use crate::geometry::transform::Transform;
 
@@ -337,14 +333,22 @@ mod tests {
                     })
                     .collect();
                 let mut out = [sentinel; LANES];
-                records_lanes::<false>(&shapes, &origins, &best, pick, needs, &mut out);
+                records_lanes::<false>(
+                    &Picked { shapes: &shapes, origins: &origins, best: &best, pick, needs },
+                    &mut out,
+                );
                 let got: Vec<Option<Vec<u32>>> = out.iter().map(|h| h.as_ref().map(bits)).collect();
                 assert_eq!(got, want, "packet {n}, baseline copy, {needs:?}");
                 #[cfg(target_arch = "x86_64")]
                 if crate::simd::avx2() {
                     let mut out = [sentinel; LANES];
                     // SAFETY: the CPU has AVX2
-                    unsafe { super::super::records_avx2(&shapes, &origins, &best, pick, needs, &mut out) };
+                    unsafe {
+                        super::super::records_avx2(
+                            &Picked { shapes: &shapes, origins: &origins, best: &best, pick, needs },
+                            &mut out,
+                        )
+                    };
                     let got: Vec<Option<Vec<u32>>> = out.iter().map(|h| h.as_ref().map(bits)).collect();
                     assert_eq!(got, want, "packet {n}, AVX2 copy, {needs:?}");
                 }
@@ -397,7 +401,16 @@ mod tests {
         let origins = [DVec3::new(0.0, 0.0, 5.0)];
         let best: Closest = [Some((4.0, 0, DVec3::new(0.0, 0.0, -1.0))); LANES];
         let mut out = [None; 3];
-        records_lanes::<false>(&shapes, &origins, &best, [true; LANES], HitNeeds::ALL, &mut out);
+        records_lanes::<false>(
+            &Picked {
+                shapes: &shapes,
+                origins: &origins,
+                best: &best,
+                pick: [true; LANES],
+                needs: HitNeeds::ALL,
+            },
+            &mut out,
+        );
         let want = shapes[0].1.hit_object(origins[0], DVec3::new(0.0, 0.0, -1.0), 4.0, 0, HitNeeds::ALL);
         assert_eq!(out, [Some(want); 3]);
         assert_eq!(want.p, Vec3::new(0.0, 0.0, 1.0));
