@@ -218,7 +218,7 @@ impl World {
             bvh.intersect_packet(rays, &t_max, &mut meshes);
         }
         // the analytic records of the lanes no mesh triangle is nearer for, built together
-        let mesh_nearer = |i: usize| self.mesh_nearer(meshes[i], best[i].map(|b| b.0));
+        let mesh_nearer = |i: usize| self.nearer_mesh(&meshes[i], best[i].map(|b| b.0)).is_some();
         let pick = std::array::from_fn(|i| i < n && best[i].is_some() && !mesh_nearer(i));
         for (i, o) in out.iter_mut().enumerate() {
             if !pick[i] {
@@ -267,24 +267,24 @@ impl World {
         self.closest_of(self.bvh.as_ref().and_then(|b| b.intersect(ray, t_max)), best)
     }
 
-    /// Whether the BVH's closest hit `mesh` is the one [`World::closest_of`] takes over the
-    /// analytic root at `best_t`.
+    /// The mesh of the BVH's closest hit `mesh` when [`World::closest_of`] takes that hit over
+    /// the analytic root at `best_t`.
     #[inline(always)]
-    fn mesh_nearer(&self, mesh: Option<BvhHit>, best_t: Option<f64>) -> bool {
-        mesh.is_some_and(|bh| {
-            best_t.is_none_or(|bt| (bh.hit.t as f64) < bt)
-                && matches!(self.shapes.get(bh.slot.object as usize), Some(Shape::Mesh(_)))
-        })
+    fn nearer_mesh(&self, mesh: &Option<BvhHit>, best_t: Option<f64>) -> Option<&TriangleMesh> {
+        let bh = mesh.as_ref().filter(|bh| best_t.is_none_or(|bt| (bh.hit.t as f64) < bt))?;
+        match self.shapes.get(bh.slot.object as usize) {
+            Some(Shape::Mesh(m)) => Some(m),
+            _ => None,
+        }
     }
 
     /// [`World::closest_hit`] given the BVH's closest hit in that range.
     #[inline(always)]
     fn closest_of(&self, mesh: Option<BvhHit>, best: Option<(f64, usize, DVec3, DVec3)>) -> Option<Hit> {
-        if self.mesh_nearer(mesh, best.map(|b| b.0))
-            && let Some(bh) = mesh
-            && let Some(Shape::Mesh(m)) = self.shapes.get(bh.slot.object as usize)
+        if let Some(m) = self.nearer_mesh(&mesh, best.map(|b| b.0))
+            && let Some(bh) = &mesh
         {
-            return Some(mesh_hit(m, &bh));
+            return Some(mesh_hit(m, bh));
         }
         let (t, k, o, d) = best?;
         let (obj, s) = &self.analytic[k];
