@@ -116,6 +116,32 @@ trait Lane: Copy {
     unsafe fn le_bits(self, o: Self) -> u8;
 }
 
+/// The [`Lane`] methods that are one SSE2 instruction per half: `$name(self, o)` is
+/// `$op` on both vectors.
+#[cfg(target_arch = "x86_64")]
+macro_rules! sse_binary {
+    ($($name:ident => $op:ident),*) => {$(
+        #[inline(always)]
+        unsafe fn $name(self, o: Self) -> Self {
+            use std::arch::x86_64::*;
+            // SAFETY: SSE2 is part of the x86_64 baseline.
+            unsafe { Sse([$op(self.0[0], o.0[0]), $op(self.0[1], o.0[1])]) }
+        }
+    )*};
+}
+
+/// The [`Lane`] methods that are one AVX instruction: `$name(self, o)` is `$op`.
+#[cfg(target_arch = "x86_64")]
+macro_rules! avx_binary {
+    ($($name:ident => $op:ident),*) => {$(
+        #[inline(always)]
+        unsafe fn $name(self, o: Self) -> Self {
+            // SAFETY (caller): the CPU has AVX2.
+            unsafe { Avx(std::arch::x86_64::$op(self.0, o.0)) }
+        }
+    )*};
+}
+
 /// Eight lanes as two SSE2 vectors (the x86_64 baseline).
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy)]
@@ -135,36 +161,7 @@ impl Lane for Sse {
         // SAFETY: SSE2 is the x86_64 baseline; both 4-lane reads stay inside `x`.
         unsafe { Sse([_mm_loadu_ps(x.as_ptr()), _mm_loadu_ps(x.as_ptr().add(4))]) }
     }
-    #[inline(always)]
-    unsafe fn add(self, o: Self) -> Self {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86_64 baseline.
-        unsafe { Sse([_mm_add_ps(self.0[0], o.0[0]), _mm_add_ps(self.0[1], o.0[1])]) }
-    }
-    #[inline(always)]
-    unsafe fn sub(self, o: Self) -> Self {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86_64 baseline.
-        unsafe { Sse([_mm_sub_ps(self.0[0], o.0[0]), _mm_sub_ps(self.0[1], o.0[1])]) }
-    }
-    #[inline(always)]
-    unsafe fn mul(self, o: Self) -> Self {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86_64 baseline.
-        unsafe { Sse([_mm_mul_ps(self.0[0], o.0[0]), _mm_mul_ps(self.0[1], o.0[1])]) }
-    }
-    #[inline(always)]
-    unsafe fn max(self, o: Self) -> Self {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86_64 baseline.
-        unsafe { Sse([_mm_max_ps(self.0[0], o.0[0]), _mm_max_ps(self.0[1], o.0[1])]) }
-    }
-    #[inline(always)]
-    unsafe fn min(self, o: Self) -> Self {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86_64 baseline.
-        unsafe { Sse([_mm_min_ps(self.0[0], o.0[0]), _mm_min_ps(self.0[1], o.0[1])]) }
-    }
+    sse_binary!(add => _mm_add_ps, sub => _mm_sub_ps, mul => _mm_mul_ps, max => _mm_max_ps, min => _mm_min_ps);
     #[inline(always)]
     unsafe fn le_bits(self, o: Self) -> u8 {
         use std::arch::x86_64::*;
@@ -191,26 +188,7 @@ impl Lane for Avx {
         // SAFETY (caller): the CPU has AVX2; the read is `x` itself.
         unsafe { Avx(std::arch::x86_64::_mm256_loadu_ps(x.as_ptr())) }
     }
-    #[inline(always)]
-    unsafe fn add(self, o: Self) -> Self {
-        unsafe { Avx(std::arch::x86_64::_mm256_add_ps(self.0, o.0)) }
-    }
-    #[inline(always)]
-    unsafe fn sub(self, o: Self) -> Self {
-        unsafe { Avx(std::arch::x86_64::_mm256_sub_ps(self.0, o.0)) }
-    }
-    #[inline(always)]
-    unsafe fn mul(self, o: Self) -> Self {
-        unsafe { Avx(std::arch::x86_64::_mm256_mul_ps(self.0, o.0)) }
-    }
-    #[inline(always)]
-    unsafe fn max(self, o: Self) -> Self {
-        unsafe { Avx(std::arch::x86_64::_mm256_max_ps(self.0, o.0)) }
-    }
-    #[inline(always)]
-    unsafe fn min(self, o: Self) -> Self {
-        unsafe { Avx(std::arch::x86_64::_mm256_min_ps(self.0, o.0)) }
-    }
+    avx_binary!(add => _mm256_add_ps, sub => _mm256_sub_ps, mul => _mm256_mul_ps, max => _mm256_max_ps, min => _mm256_min_ps);
     #[inline(always)]
     unsafe fn le_bits(self, o: Self) -> u8 {
         use std::arch::x86_64::*;
