@@ -24,7 +24,7 @@ use glam::{DVec3, Vec3};
 
 use super::estimator::{LightQuery, Wavelengths};
 use super::integrator::{Context, LitLight};
-use super::sampler::{dim, stratified_2d, uniform};
+use super::sampler::{dim, uniform};
 use super::spectral::Scratch;
 use super::stats::Counters;
 use crate::brdf::sampling::BrdfSampler;
@@ -180,7 +180,7 @@ impl Direct {
                 xyz += self.env_light_sample(ctx, pt, (li, k), (key, s), scratch, counters);
                 continue;
             }
-            let u = stratified_2d(seed, key, s, spp, dim::LIGHT + k as u32);
+            let u = scratch.patterns.stratified_2d(seed, key, s, spp, dim::LIGHT + k as u32);
             let Some(es) = light.sample_from(p, n, u) else { continue };
             let wi = es.wi.as_vec3();
             if hit.ng.dot(wi) <= 0.0 {
@@ -206,7 +206,7 @@ impl Direct {
         }
         if let Some(b) = sampler {
             let u0 = uniform(seed, key, s, dim::BRDF);
-            let (u1, u2) = stratified_2d(seed, key, s, spp, dim::BRDF + 1);
+            let (u1, u2) = scratch.patterns.stratified_2d(seed, key, s, spp, dim::BRDF + 1);
             if let Some((wi_d, pb)) = b.sample(wo_d, (u0, u1, u2)) {
                 xyz += self.brdf_sample(ctx, pt, (wi_d, pb), scratch, counters);
             }

@@ -11,7 +11,7 @@ use glam::{DVec3, Vec3};
 use super::direct::{Direct, ShadingPoint, power_heuristic};
 use super::env_light::EnvLight;
 use super::integrator::Context;
-use super::sampler::{dim, stratified_2d};
+use super::sampler::dim;
 use super::spectral::Scratch;
 use super::stats::{Counters, Stats};
 use crate::error::Error;
@@ -65,7 +65,7 @@ impl Direct {
     ) -> DVec3 {
         let Some(env) = self.env_of(li) else { return DVec3::ZERO };
         let sc = ctx.scene;
-        let u = stratified_2d(sc.settings.seed, key, s, ctx.spp(), dim::LIGHT + k as u32);
+        let u = scratch.patterns.stratified_2d(sc.settings.seed, key, s, ctx.spp(), dim::LIGHT + k as u32);
         let Some((wi, pdf)) = env.sample(u) else { return DVec3::ZERO };
         let wi_f = wi.as_vec3();
         if pt.hit.ng.dot(wi_f) <= 0.0 {

@@ -15,6 +15,7 @@ pub mod estimator;
 pub mod film;
 pub mod integrator;
 pub mod mirror;
+pub mod pattern_cache;
 pub mod rgb;
 pub mod sampler;
 pub mod shading;

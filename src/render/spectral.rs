@@ -137,6 +137,8 @@ pub struct Scratch {
     pub f: Vec<f32>,
     /// The lights reaching the current shading point.
     pub lit: Vec<super::integrator::LitLight>,
+    /// The direct-lighting dimensions' sample patterns of the current pixels.
+    pub patterns: super::pattern_cache::PatternCache,
 }
 
 impl LambdaRules {
