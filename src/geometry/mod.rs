@@ -27,6 +27,7 @@
 //! # Units
 //! World units are whatever the scene uses; a ray's `t` is in units of its direction's length.
 
+mod bound;
 mod bvh;
 pub mod canonical;
 pub mod divisor;

@@ -23,6 +23,7 @@ use std::f64::consts::{PI, TAU};
 
 use glam::{DMat4, DVec3, Vec2, Vec3};
 
+use super::bound::{Pretest, WorldBound};
 use super::hit::{Hit, HitNeeds};
 use super::ray::Ray;
 use super::transform::Transform;
@@ -48,6 +49,8 @@ pub struct AnalyticShape {
     pub kind: ShapeKind,
     to_world: Transform,
     flip: bool,
+    /// A world-space sphere around a finite shape ([`WorldBound`]); `None` for the plane.
+    bound: Option<WorldBound>,
 }
 
 impl AnalyticShape {
@@ -63,7 +66,13 @@ impl AnalyticShape {
 
     /// The canonical shape `kind` placed by `to_world` (for a sphere, an ellipsoid in general).
     pub fn transformed(kind: ShapeKind, to_world: Transform) -> Self {
-        AnalyticShape { kind, to_world, flip: false }
+        let r0 = match kind {
+            ShapeKind::Sphere | ShapeKind::Disk => Some(1.0),
+            ShapeKind::Rectangle => Some(std::f64::consts::SQRT_2),
+            ShapeKind::Plane => None,
+        };
+        let bound = r0.and_then(|r0| WorldBound::new(r0, to_world.matrix(), to_world.inverse_matrix()));
+        AnalyticShape { kind, to_world, flip: false, bound }
     }
 
     /// Infinite plane through `point` with front normal `normal` (any length but zero).
@@ -112,8 +121,38 @@ impl AnalyticShape {
     /// The nearest `t` in `(ray.t_min, ray.t_max)` where the ray meets the surface.
     #[inline]
     pub fn intersect_t(&self, ray: &Ray) -> Option<f64> {
+        let pre = self.pretest(ray);
+        if pre == Pretest::Missed {
+            return None;
+        }
         let (o, d) = self.object_ray(ray);
-        self.intersect_object(o, d, ray.t_min, ray.t_max)
+        self.intersect_object_after(pre, o, d, ray.t_min, ray.t_max)
+    }
+
+    /// What the shape's world-space bound ([`WorldBound::test`]) tells of `ray` before it is
+    /// transformed into object space: [`Pretest::Missed`] means [`Self::intersect_t`] finds no
+    /// root. A shape without a bound (the plane) leaves everything to the exact test.
+    #[inline]
+    pub fn pretest(&self, ray: &Ray) -> Pretest {
+        self.bound.map_or(Pretest::Inside, |b| b.test(ray))
+    }
+
+    /// [`Self::intersect_object`] of a ray whose [`Self::pretest`] was `pre` (not missed): the
+    /// same root, without the object-space sure-miss test where the world bound is as tight
+    /// (a sphere under a rotation and uniform scale, the ray from outside the bound).
+    #[inline]
+    pub fn intersect_object_after(
+        &self,
+        pre: Pretest,
+        o: DVec3,
+        d: DVec3,
+        t_min: f32,
+        t_max: f32,
+    ) -> Option<f64> {
+        if pre == Pretest::Outside && self.kind == ShapeKind::Sphere && self.bound.is_some_and(|b| b.tight) {
+            return self.solve(o, d, t_min, t_max);
+        }
+        self.intersect_object(o, d, t_min, t_max)
     }
 
     /// [`Self::intersect_t`] of the object-space ray `o + t·d` over `(t_min, t_max)`.

@@ -8,6 +8,7 @@
 
 use glam::{DVec3, Vec2, Vec3};
 
+use super::bound::Pretest;
 use super::bvh::{BvhHit, MeshBvh, PACKET};
 use super::hit::{Hit, HitNeeds};
 use super::mesh::{TriangleMesh, face_normal};
@@ -244,12 +245,17 @@ impl World {
         let mut t_max = ray.t_max;
         let d32 = ray.d.as_dvec3();
         for (k, (_, s)) in self.analytic.iter().enumerate() {
+            // a shape whose bound the ray misses has no root: best and t_max stay as they are
+            let pre = s.pretest(ray);
+            if pre == Pretest::Missed {
+                continue;
+            }
             let o = match origins {
                 Some(os) => os[k],
                 None => s.object_origin(ray.o),
             };
             let d = s.to_world().inverse_matrix().transform_vector3(d32);
-            if let Some(t) = s.intersect_object(o, d, ray.t_min, t_max)
+            if let Some(t) = s.intersect_object_after(pre, o, d, ray.t_min, t_max)
                 && best.is_none_or(|(bt, ..)| t < bt)
             {
                 best = Some((t, k, o, d));
