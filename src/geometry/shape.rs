@@ -133,7 +133,7 @@ impl AnalyticShape {
     /// transformed into object space: [`Pretest::Missed`] means [`Self::intersect_t`] finds no
     /// root. A shape without a bound (the plane) leaves everything to the exact test.
     #[inline]
-    pub fn pretest(&self, ray: &Ray) -> Pretest {
+    pub(crate) fn pretest(&self, ray: &Ray) -> Pretest {
         self.bound.map_or(Pretest::Inside, |b| b.test(ray))
     }
 
@@ -141,7 +141,7 @@ impl AnalyticShape {
     /// same root, without the object-space sure-miss test where the world bound is as tight
     /// (a sphere under a rotation and uniform scale, the ray from outside the bound).
     #[inline]
-    pub fn intersect_object_after(
+    pub(crate) fn intersect_object_after(
         &self,
         pre: Pretest,
         o: DVec3,

@@ -2,7 +2,7 @@
 //! and one for BRDF sampling, `sampler::dim`): [`PatternCache::stratified_2d`] gives exactly
 //! the bits of [`sampler::stratified_2d`], but a pixel's [`PixelPattern`] for a dimension is
 //! made once (its grid, permutation keys and hash prefix) instead of once per draw, and its
-//! positions are drawn a run of [`RUN`] samples at a time in SIMD lanes
+//! positions are drawn a run of `RUN` (eight) samples at a time in SIMD lanes
 //! ([`PixelPattern::positions`]). The pixel loop visits a pixel's samples in order, so one run
 //! serves the next samples of the pixel that reach a surface.
 //!
