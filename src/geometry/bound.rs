@@ -1,16 +1,19 @@
 //! A world-space bounding sphere of a finite analytic shape, for a sure-miss test that needs no
-//! transform into object space ([`WorldBound::surely_missed`]).
+//! transform into object space ([`WorldBound::test`]).
 //!
 //! The canonical shape lies within radius `R₀` of its object-space origin (unit sphere and unit
-//! disk `R₀ = 1`, the square [−1, 1]² `R₀ = √2`). Its world image under `x ↦ A·y + c` lies within
+//! disk `R₀ = 1`, the square [−1, 1]² `R₀ = √2`). Its world image under `y ↦ A·y + c` lies within
 //! `‖A‖₂·R₀` of `c`: `s·R₀` when `A` is a rotation times a uniform scale `s`, else at most
 //! `√(‖A‖₁‖A‖_∞)·R₀`. The exact test in object space works on the ray transformed by
 //! the rounded inverse, so a root it accepts can lie a little outside that radius: the rounding
-//! of `A⁻¹(o − c)`, of the stored inverse itself and of the solve are each a few ulps of the
-//! object-space magnitudes, at most `κ·ε·(|o| + |c|)` in world units with `κ = ‖A‖_F·‖A⁻¹‖_F`
-//! (Higham, *Accuracy and Stability of Numerical Algorithms*, §3.5). The test widens the radius
-//! by a million times that bound and a relative 10⁻⁶, so a ray it calls missed is one the exact
-//! test rejects too; it can only save the work, never change a hit.
+//! of the products `A⁻¹(o − c)` (Higham, *Accuracy and Stability of Numerical Algorithms*,
+//! §3.5) and of the solve are a few ulps of the object-space magnitudes, and the stored inverse's
+//! own error is taken as `κ·ε` with `κ = ‖A‖_F·‖A⁻¹‖_F` (an estimate, not a proof): in all, of
+//! the order `κ·ε·(|o| + |c|)` in world units. The test widens the radius by a million times
+//! that and by a relative 10⁻⁶, so a ray it calls missed is one the exact test rejects too; it
+//! can only save the work, never change a hit. (A fuzz of 10⁸ adversarial rays, scales 10⁻¹⁵⁰
+//! to 10¹⁵⁰, still passes with the million cut to one; with no widening at all it fails.) Below
+//! `r²·|d|² = 10⁻²⁹⁰` the products underflow toward the denormals and the test gives up.
 
 use glam::{DMat4, DVec3};
 
@@ -87,7 +90,9 @@ impl WorldBound {
         let r = self.r + self.k * (o.abs().element_sum() + self.c1);
         let r2 = r * r;
         let dd = d.length_squared();
-        if !(cc > r2) || !dd.is_finite() {
+        // products near the denormals lose the margins below (a shape 10⁻¹²¹ across seen along a
+        // direction 10⁻⁴² long): leave such rays to the exact test
+        if !(cc > r2) || !dd.is_finite() || !(r2 * dd >= 1e-290) {
             return Pretest::Inside;
         }
         let b = oc.dot(d);
@@ -105,9 +110,11 @@ impl WorldBound {
 pub enum Pretest {
     /// No root: the exact test would find none.
     Missed,
-    /// The origin is outside the bound and the ray heads toward it.
+    /// The origin is outside the bound and the ray's line meets it (or, with `t_min < 0`, the
+    /// ray may reach it backwards): the exact test decides.
     Outside,
-    /// The origin may be inside the bound (or the ray is not finite): only the exact test knows.
+    /// The origin may be inside the bound (or the ray is not finite, or too small to test):
+    /// only the exact test knows.
     Inside,
 }
 
@@ -234,7 +241,8 @@ mod tests {
 
     /// The unit sphere seen from (5, 0, 0): a ray heading away or passing at distance 2 is
     /// missed, one toward the centre or grazing inside the radius is not, and one from the
-    /// surface or inside is left to the exact test; an ellipsoid's bound is its longest axis.
+    /// surface or inside is left to the exact test; an ellipsoid's bound is its longest axis;
+    /// a ray too small for the test's products is left to the exact test.
     #[test]
     fn the_bound_of_a_sphere() {
         let s = AnalyticShape::sphere(Vec3::ZERO, 1.0).unwrap();
@@ -251,6 +259,23 @@ mod tests {
         );
         let ray = Ray::new(Vec3::new(5.0, 0.0, 0.0), Vec3::new(-5.0, 0.0, 2.5));
         assert_eq!(e.pretest(&ray), Pretest::Outside);
+        // a sphere 10⁻¹²¹ across seen along a direction 10⁻⁴² long: cc·dd is denormal, so the
+        // line-distance test would lose its margins (a root the exact test finds)
+        let tiny = AnalyticShape::transformed(
+            ShapeKind::Sphere,
+            Transform::scale(DVec3::splat(1.343411455927401e-121)).unwrap().then(
+                &Transform::translate(DVec3::new(
+                    1.7475756447529456e-118,
+                    9.750987126087924e-119,
+                    3.4673322671295014e-118,
+                ))
+                .unwrap(),
+            ),
+        );
+        let ray = Ray::new(Vec3::ZERO, Vec3::new(9.65e-43, 5.38e-43, 1.914e-42));
+        assert!(exact(&tiny, &ray).is_some());
+        assert_eq!(tiny.pretest(&ray), Pretest::Inside);
+        assert_eq!(tiny.intersect_t(&ray), exact(&tiny, &ray));
         let plane = AnalyticShape::plane(Vec3::ZERO, Vec3::Z).unwrap();
         assert_eq!(plane.pretest(&Ray::new(Vec3::new(0.0, 0.0, 5.0), Vec3::Z)), Pretest::Inside);
     }
