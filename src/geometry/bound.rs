@@ -44,15 +44,12 @@ impl WorldBound {
     /// The bound of the canonical shape of object-space radius `r0` placed by `m` (inverse
     /// `m_inv`); `None` when the numbers do not make a finite bound.
     pub fn new(r0: f64, m: &DMat4, m_inv: &DMat4) -> Option<WorldBound> {
-        let frob = |m: &DMat4| {
-            let (x, y, z) = (m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate());
-            (x.length_squared() + y.length_squared() + z.length_squared()).sqrt()
-        };
+        let axes = |m: &DMat4| [m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate()];
+        let frob = |a: [DVec3; 3]| a.iter().map(|v| v.length_squared()).sum::<f64>().sqrt();
+        let [x, y, z] = axes(m);
         let c = m.w_axis.truncate();
-        let kappa = frob(m) * frob(m_inv);
-        let k = SLACK * kappa;
+        let k = SLACK * frob([x, y, z]) * frob(axes(m_inv));
         let c1 = c.abs().element_sum();
-        let (x, y, z) = (m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate());
         let s2 = x.length_squared();
         let near = |v: f64, want: f64| (v - want).abs() <= 1e-12 * s2;
         let tight = near(y.length_squared(), s2)
