@@ -231,3 +231,58 @@ fn an_area_light_is_opaque_to_the_shadow_rays_of_other_lights() {
         "both {both}, sphere alone {alone}, point {point_alone}"
     );
 }
+
+/// A tilted rectangle light over a floor, 3 km from the origin (where an f32 ulp is 2.4·10⁻⁴ m)
+/// and at the origin: the same picture (light transport does not depend on where the scene
+/// sits). Rounded to f32, the shadow rays toward the light's own samples used to cross its
+/// surface before their end in a few percent of the pixels near it, speckling the brightest
+/// floor with false shadows; a flat light never blocks its own samples now.
+#[test]
+fn a_rectangle_light_far_from_the_origin_lights_as_at_the_origin() {
+    let at = |x: f64, z: f64| {
+        let text = format!(
+            r#"
+[camera]
+position = [{x}, 3.0, {z3}]
+look_at = [{x}, 0.0, {z}]
+fov = 40
+resolution = [24, 24]
+
+[render]
+spp = 16
+
+[[lights]]
+type = "area"
+shape = "rectangle"
+spectrum = "D65"
+luminous_scale = 5.0
+transform = [
+    {{ rotate = {{ axis = [1, 0, 0], angle = 135 }} }},
+    {{ translate = [{x}, 0.3, {z}] }},
+]
+
+[materials.floor]
+model = "lambert"
+albedo = 0.5
+
+[[objects]]
+shape = "plane"
+material = "floor"
+"#,
+            z3 = z + 3.0
+        );
+        let sc = scene::toml_format::parse("far.toml", &text, std::path::Path::new(".")).unwrap();
+        let film = render::render(&sc, &RenderOptions::default()).unwrap().film;
+        (0..24).flat_map(|y| (0..24).map(move |x| (x, y))).map(|(x, y)| film.at(x, y).y).collect::<Vec<f64>>()
+    };
+    let (near, far) = (at(0.0, 0.0), at(3000.0, 3000.0));
+    let (mut worst, mut lit) = (0.0f64, 0);
+    for (n, f) in near.iter().zip(&far) {
+        if *n > 1e-3 {
+            lit += 1;
+            worst = worst.max((f / n - 1.0).abs());
+        }
+    }
+    assert!(lit > 50, "{lit} lit pixels");
+    assert!(worst < 0.02, "a pixel 3 km out differs by {worst:.4} from its twin at the origin");
+}

@@ -195,7 +195,8 @@ impl Direct {
                 Some(t) => hit.spawn_ray_to(t.as_vec3()),
                 None => hit.spawn_ray(wi),
             };
-            if ctx.world.occluded_ray(&ray) || super::emitter_hits::emitters_block(sc, &self.occluders, &ray)
+            if ctx.world.occluded_ray(&ray)
+                || super::emitter_hits::emitters_block_toward(sc, &self.occluders, &ray, li)
             {
                 continue;
             }

@@ -8,7 +8,10 @@
 //! direction stops at the emitter's surface ([`super::direct`]): the two MIS strategies would
 //! estimate different integrals. Camera and BRDF rays already stop at the nearest emitter.
 //! An emitter lying exactly at a shadow ray's end (the sampled point itself) is outside the
-//! ray's range `(0, 1 − ε)` (pbrt-v4's `ShadowEpsilon`, [`crate::geometry::SHADOW_EPSILON`]).
+//! ray's range `(0, 1 − ε)` (pbrt-v4's `ShadowEpsilon`, [`crate::geometry::SHADOW_EPSILON`]);
+//! a flat light is not tested at all for the shadow rays toward its own samples
+//! ([`emitters_block_toward`]): rounded to f32 far from the origin, such a ray can appear to
+//! cross the light's plane before its end.
 
 use crate::geometry::Ray;
 use crate::scene::Scene;
@@ -20,6 +23,20 @@ pub fn emitters_block(scene: &Scene, lights: &[usize], ray: &Ray) -> bool {
         return false;
     }
     lights.iter().any(|&li| scene.lights[li].surface_blocks(ray))
+}
+
+/// [`emitters_block`] for a shadow ray toward a point sampled on light `target` (an index into
+/// `scene.lights`): that light's own surface is tested by
+/// [`Light::surface_blocks_own_sample`](crate::scene::Light::surface_blocks_own_sample) (a
+/// flat light cannot block a segment that ends on it).
+pub fn emitters_block_toward(scene: &Scene, lights: &[usize], ray: &Ray, target: usize) -> bool {
+    if lights.is_empty() || !ray.is_valid() {
+        return false;
+    }
+    lights.iter().any(|&li| {
+        let l = &scene.lights[li];
+        if li == target { l.surface_blocks_own_sample(ray) } else { l.surface_blocks(ray) }
+    })
 }
 
 /// Indices of the lights of `scene` whose surfaces block light (area and mesh lights).

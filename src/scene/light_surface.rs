@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use super::emitter::{ShapeHit, concentric_disk, orthonormal};
+use super::emitter::{EmitterShape, ShapeHit, concentric_disk, orthonormal};
 use super::{Light, LightKind};
 use crate::geometry::Ray;
 
@@ -91,6 +91,21 @@ impl Light {
         }
     }
 
+    /// [`Light::surface_blocks`] for a shadow ray aimed at a point sampled on this same light:
+    /// never for a flat light (rectangle, disk), since a segment that ends on its plane meets
+    /// the plane nowhere else; its own test could report a crossing only through the rounding
+    /// of the point and the ray to f32 (a false shadow near a tilted light far from the
+    /// origin). A sphere or mesh light is tested as any other.
+    #[inline]
+    pub fn surface_blocks_own_sample(&self, ray: &Ray) -> bool {
+        match self.kind {
+            LightKind::Area { shape: EmitterShape::Rectangle { .. } | EmitterShape::Disk { .. }, .. } => {
+                false
+            }
+            _ => self.surface_blocks(ray),
+        }
+    }
+
     /// The light-sampling solid-angle pdf, at `p`, of the direction `wi` that met the light's
     /// surface at `hit` (0 for a light without one).
     #[inline]
@@ -143,4 +158,85 @@ impl Light {
 #[inline]
 pub fn environment_pdf(n: DVec3, wi: DVec3) -> f64 {
     n.dot(wi).max(0.0) / std::f64::consts::PI
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use crate::geometry::spawn_ray_to;
+
+    /// A tilted rectangle light 3 km from the origin, 0.3 m above a floor: shadow rays from the
+    /// floor toward points sampled on it. Rounded to f32 (an ulp is 2.4·10⁻⁴ m there), the
+    /// light's own surface test reports some of them crossing it before their end, a false
+    /// shadow; a flat light's test of its own samples never does. A sphere light's own test is
+    /// the ordinary one (and a ray to its far side crosses it).
+    #[test]
+    fn a_flat_light_does_not_shadow_its_own_samples() {
+        let toml = r#"
+[camera]
+position = [3000.0, 3.0, 3003.0]
+look_at = [3000.0, 0.0, 3000.0]
+fov = 40
+resolution = [8, 8]
+
+[[lights]]
+type = "area"
+shape = "rectangle"
+spectrum = "D65"
+luminous_scale = 5.0
+transform = [
+    { rotate = { axis = [1, 0, 0], angle = 135 } },
+    { translate = [3000.0, 0.3, 3000.0] },
+]
+
+[[lights]]
+type = "area"
+shape = "sphere"
+center = [3000.0, 1.0, 2990.0]
+radius = 0.5
+spectrum = "D65"
+luminous_scale = 1.0
+
+[materials.floor]
+model = "lambert"
+albedo = "400:0.5, 700:0.5"
+
+[[objects]]
+shape = "plane"
+material = "floor"
+"#;
+        let scene = crate::scene::toml_format::parse("far.toml", toml, std::path::Path::new(".")).unwrap();
+        let (rect, sphere) = (&scene.lights[0], &scene.lights[1]);
+        let (mut rays, mut false_shadows) = (0, 0);
+        for i in 0..60 {
+            for j in 0..40 {
+                let p = glam::DVec3::new(2998.5 + 0.05 * i as f64, 0.0, 2999.0 + 0.05 * j as f64);
+                for k in 0..4 {
+                    let u = ((k as f64 + 0.5) / 4.0, ((k * 7 + i + j) % 4) as f64 / 4.0 + 0.1);
+                    for light in [rect, sphere] {
+                        let Some(es) = light.sample_from(p, glam::DVec3::Y, u) else { continue };
+                        let to = es.target.unwrap().as_vec3();
+                        let ray = spawn_ray_to(p.as_vec3(), Vec3::ZERO, Vec3::Y, to);
+                        if std::ptr::eq(light, rect) {
+                            rays += 1;
+                            false_shadows += light.surface_blocks(&ray) as u32;
+                            assert!(!light.surface_blocks_own_sample(&ray), "{ray:?}");
+                        } else {
+                            assert_eq!(light.surface_blocks_own_sample(&ray), light.surface_blocks(&ray));
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            rays > 1000 && false_shadows > 0,
+            "{false_shadows} of {rays} rays: the case shows no rounding"
+        );
+        // a ray to the far side of the sphere light crosses its near side: blocked, own or not
+        let (c, p) = (glam::DVec3::new(3000.0, 1.0, 2990.0), glam::DVec3::new(3000.0, 0.0, 3000.0));
+        let far = (c + (c - p).normalize() * 0.45).as_vec3();
+        let ray = spawn_ray_to(p.as_vec3(), Vec3::ZERO, Vec3::Y, far);
+        assert!(sphere.surface_blocks(&ray) && sphere.surface_blocks_own_sample(&ray));
+    }
 }
