@@ -232,14 +232,15 @@ fn an_area_light_is_opaque_to_the_shadow_rays_of_other_lights() {
     );
 }
 
-/// A tilted rectangle light over a floor, 3 km from the origin (where an f32 ulp is 2.4·10⁻⁴ m)
-/// and at the origin: the same picture (light transport does not depend on where the scene
-/// sits). Rounded to f32, the shadow rays toward the light's own samples used to cross its
-/// surface before their end in a few percent of the pixels near it, speckling the brightest
-/// floor with false shadows; a flat light never blocks its own samples now.
+/// A tilted rectangle light, and a mesh light of the same square, over a floor 3 km from the
+/// origin (where an f32 ulp is 2.4·10⁻⁴ m) and at the origin: the same picture (light
+/// transport does not depend on where the scene sits). Rounded to f32, the shadow rays toward
+/// the light's own samples used to cross its surface before their end in a few percent of the
+/// pixels near it, speckling the brightest floor with false shadows; a flat light never blocks
+/// its own samples now, and a mesh light's own test stops short of the end by that rounding.
 #[test]
-fn a_rectangle_light_far_from_the_origin_lights_as_at_the_origin() {
-    let at = |x: f64, z: f64| {
+fn an_area_light_far_from_the_origin_lights_as_at_the_origin() {
+    let at = |x: f64, z: f64, shape: &str| {
         let text = format!(
             r#"
 [camera]
@@ -253,9 +254,10 @@ spp = 16
 
 [[lights]]
 type = "area"
-shape = "rectangle"
+{shape}
 spectrum = "D65"
 luminous_scale = 5.0
+twosided = true
 transform = [
     {{ rotate = {{ axis = [1, 0, 0], angle = 135 }} }},
     {{ translate = [{x}, 0.3, {z}] }},
@@ -271,18 +273,26 @@ material = "floor"
 "#,
             z3 = z + 3.0
         );
-        let sc = scene::toml_format::parse("far.toml", &text, std::path::Path::new(".")).unwrap();
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/emitters");
+        let sc =
+            scene::toml_format::parse(&format!("{dir}/far.toml"), &text, std::path::Path::new(dir)).unwrap();
         let film = render::render(&sc, &RenderOptions::default()).unwrap().film;
         (0..24).flat_map(|y| (0..24).map(move |x| (x, y))).map(|(x, y)| film.at(x, y).y).collect::<Vec<f64>>()
     };
-    let (near, far) = (at(0.0, 0.0), at(3000.0, 3000.0));
-    let (mut worst, mut lit) = (0.0f64, 0);
-    for (n, f) in near.iter().zip(&far) {
-        if *n > 1e-3 {
-            lit += 1;
-            worst = worst.max((f / n - 1.0).abs());
-        }
+    for shape in ["shape = \"rectangle\"", "shape = \"mesh\"\nfile = \"square_fan.obj\""] {
+        let (near, far) = (at(0.0, 0.0, shape), at(3000.0, 3000.0, shape));
+        // relative RMS difference: the pixels that graze the light's plane amplify the
+        // geometry's f32 rounding into noise, but the false shadows were a few percent of all
+        let (d2, n2): (f64, f64) = near
+            .iter()
+            .zip(&far)
+            .map(|(n, f)| ((f - n) * (f - n), n * n))
+            .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+        let rel = (d2 / n2).sqrt();
+        eprintln!("{shape}: relative RMS difference {rel:.2e}");
+        assert!(
+            n2 > 0.0 && rel < 5e-3,
+            "{shape}: 3 km out differs from its twin at the origin by {rel:.2e} RMS"
+        );
     }
-    assert!(lit > 50, "{lit} lit pixels");
-    assert!(worst < 0.02, "a pixel 3 km out differs by {worst:.4} from its twin at the origin");
 }

@@ -9,9 +9,10 @@
 //! estimate different integrals. Camera and BRDF rays already stop at the nearest emitter.
 //! An emitter lying exactly at a shadow ray's end (the sampled point itself) is outside the
 //! ray's range `(0, 1 − ε)` (pbrt-v4's `ShadowEpsilon`, [`crate::geometry::SHADOW_EPSILON`]);
-//! a flat light is not tested at all for the shadow rays toward its own samples
-//! ([`emitters_block_toward`]): rounded to f32 far from the origin, such a ray can appear to
-//! cross the light's plane before its end.
+//! rounded to f32 far from the origin, a ray toward a light's own sample can appear to cross
+//! the light before its end, so a flat light is not tested at all for the shadow rays toward
+//! its own samples and a mesh light is tested short of the end by that rounding
+//! ([`emitters_block_toward`]).
 
 use crate::geometry::Ray;
 use crate::scene::Scene;
@@ -28,7 +29,8 @@ pub fn emitters_block(scene: &Scene, lights: &[usize], ray: &Ray) -> bool {
 /// [`emitters_block`] for a shadow ray toward a point sampled on light `target` (an index into
 /// `scene.lights`): that light's own surface is tested by
 /// [`Light::surface_blocks_own_sample`](crate::scene::Light::surface_blocks_own_sample) (a
-/// flat light cannot block a segment that ends on it).
+/// flat light cannot block a segment that ends on it; a mesh light's test stops short of the
+/// end by the f32 rounding).
 pub fn emitters_block_toward(scene: &Scene, lights: &[usize], ray: &Ray, target: usize) -> bool {
     if lights.is_empty() || !ray.is_valid() {
         return false;

@@ -91,16 +91,28 @@ impl Light {
         }
     }
 
-    /// [`Light::surface_blocks`] for a shadow ray aimed at a point sampled on this same light:
-    /// never for a flat light (rectangle, disk), since a segment that ends on its plane meets
-    /// the plane nowhere else; its own test could report a crossing only through the rounding
-    /// of the point and the ray to f32 (a false shadow near a tilted light far from the
-    /// origin). A sphere or mesh light is tested as any other.
+    /// [`Light::surface_blocks`] for a shadow ray aimed at a point sampled on this same light
+    /// (the ray ends at `t = 1`): its own test could report a crossing through the rounding of
+    /// the point and the ray to f32 alone (a false shadow near a tilted light far from the
+    /// origin), so
+    /// * a flat light (rectangle, disk) is never tested: a segment that ends on its plane meets
+    ///   the plane nowhere else;
+    /// * a mesh light is tested short of the end by that rounding, `8·2⁻²⁴·(|o|∞ + |o + d|∞)`
+    ///   in world units (a few ulps of the coordinates: the f32 target, the f32 direction and
+    ///   the watertight test's own rounding), since the sampled triangle and its coplanar
+    ///   neighbours round alike;
+    /// * a sphere light is tested as any other.
     #[inline]
     pub fn surface_blocks_own_sample(&self, ray: &Ray) -> bool {
         match self.kind {
             LightKind::Area { shape: EmitterShape::Rectangle { .. } | EmitterShape::Disk { .. }, .. } => {
                 false
+            }
+            LightKind::Mesh { .. } => {
+                let end = ray.o + ray.d;
+                let slack = 8.0 * f32::EPSILON / 2.0 * (ray.o.abs().max_element() + end.abs().max_element());
+                let t_max = ray.t_max.min(1.0 - slack / ray.d.length());
+                self.mesh.as_ref().is_some_and(|m| m.occludes(ray.o, ray.d, ray.t_min, t_max))
             }
             _ => self.surface_blocks(ray),
         }
