@@ -15,6 +15,8 @@ mod harness;
 include!(concat!(env!("OUT_DIR"), "/brdf_model_units.rs"));
 
 use std::f64::consts::PI;
+
+use glam::Vec3;
 use std::sync::Arc;
 
 use harness::*;
@@ -101,4 +103,66 @@ fn integrator_known_lobes() -> R {
     lines.push(format!("uniform 64×128 grid, phong-normalized α=1e4 at 60°: {naive:.6} (exact 0.5)"));
     println!("{}", lines.join("\n"));
     ensure((naive - 0.5).abs() > 0.01, || "the naive grid unexpectedly resolved the lobe".into())
+}
+
+/// The lane form of the microfacet lobe (`brdf::lobe_lanes`) against the scalar lobe, bit for
+/// bit, over every variant it distinguishes: D (Beckmann, GGX; isotropic and anisotropic; the
+/// mixture, which goes pair by pair), G (V-cavity, Smith separable and correlated, both G1
+/// forms), both normalisations, roughness down to the clamp and up to 10, every Fresnel; and
+/// the rough plastic coating built on it.
+#[test]
+fn microfacet_lobe_lanes_have_the_scalar_bits() {
+    let mut sets: Vec<(&str, Vec<(&str, prism::brdf::ParamValue)>)> = Vec::new();
+    for d in ["beckmann", "ggx"] {
+        for m in ["v-cavity", "smith-separable", "smith-correlated"] {
+            for g1 in ["exact", "mitsuba-rational"] {
+                for n in ["ct1982", "walter2007"] {
+                    for (au, av) in [(1e-4, 1e-4), (0.05, 0.05), (0.3, 0.02), (1.0, 1.0), (10.0, 0.5)] {
+                        let set = vec![
+                            ("distribution", t(d)),
+                            ("masking", t(m)),
+                            ("g1", t(g1)),
+                            ("normalization", t(n)),
+                            ("alpha_u", f(au)),
+                            ("alpha_v", f(av)),
+                            ("d", f(0.3)),
+                        ];
+                        sets.push(("cook-torrance", set));
+                    }
+                }
+            }
+        }
+        sets.push(("cook-torrance", vec![("distribution", t(d)), ("fresnel", t("schlick"))]));
+        sets.push((
+            "cook-torrance",
+            vec![("distribution", t(d)), ("fresnel", t("conductor")), ("eta", f(0.27)), ("k", f(3.4))],
+        ));
+        for alpha in [1e-4, 0.1, 0.7] {
+            sets.push(("roughplastic", vec![("distribution", t(d)), ("alpha", f(alpha))]));
+        }
+    }
+    sets.push(("cook-torrance", vec![("distribution", t("mixture"))]));
+    let mut rng = Rng::new(11);
+    let all = pairs(&mut rng, 1600);
+    for (id, set) in sets {
+        let desc = format!("{id} {set:?}");
+        let b = build(id, &set);
+        let n = b.terms().len();
+        for chunk in all.chunks(prism::brdf::LANES) {
+            let (wi, wo): (Vec<Vec3>, Vec<Vec3>) = chunk.iter().copied().unzip();
+            let mut out = [[prism::brdf::TermWeight::default(); prism::brdf::LANES]; prism::brdf::MAX_TERMS];
+            b.term_weights_lanes(&wi, &wo, &mut out[..n]);
+            for (i, &(a, c)) in chunk.iter().enumerate() {
+                let mut one = [prism::brdf::TermWeight::default(); prism::brdf::MAX_TERMS];
+                b.term_weights(a, c, &mut one[..n]);
+                for k in 0..n {
+                    let (x, y) = (out[k][i], one[k]);
+                    assert!(
+                        x.geometric.to_bits() == y.geometric.to_bits() && x.x.to_bits() == y.x.to_bits(),
+                        "{desc}: term {k} at ({a}, {c}): lanes {x:?}, scalar {y:?}"
+                    );
+                }
+            }
+        }
+    }
 }

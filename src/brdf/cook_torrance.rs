@@ -40,8 +40,12 @@ use glam::Vec3;
 
 use super::conductor::ConductorFresnel;
 use super::fresnel::{self, DielectricFresnel, DielectricFresnelFromF0};
+use super::lobe_lanes::{LobeLanes, LobeParams, lobe_lanes};
 use super::microfacet::{Distribution, G1Form, Masking, Ndf, NdfKind, half_vector_f64};
-use super::{Brdf, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, TermWeight, both_above};
+use super::{
+    Brdf, LANES, MAX_TERMS, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, TermWeight,
+    both_above,
+};
 use crate::error::InputError;
 use crate::spectrum::{ComplexIor, Spectrum};
 
@@ -367,6 +371,45 @@ impl CookTorrance {
         &self.cfg
     }
 
+    /// The terms' weights from the lobe `(s D G / norm, cosθ_d)` at a pair (`None`: below the
+    /// horizon, every weight 0), the one place `term_weights` and its lanes fill them.
+    fn weights_of_lobe(&self, lobe: Option<(f64, f64)>, out: &mut [TermWeight]) {
+        out.fill(TermWeight::default());
+        let Some((spec, cos_d)) = lobe else { return };
+        let x = cos_d as f32;
+        match &self.cfg.fresnel {
+            CtFresnel::Dielectric(eta) => {
+                out[0] = TermWeight { geometric: (spec * fresnel::dielectric(cos_d, *eta)) as f32, x };
+            }
+            CtFresnel::Schlick(_) => {
+                let w = fresnel::schlick_weight(cos_d);
+                out[0] = TermWeight { geometric: (spec * (1.0 - w)) as f32, x };
+                out[1] = TermWeight { geometric: (spec * w) as f32, x };
+            }
+            CtFresnel::Spectral(_) => out[0] = TermWeight { geometric: spec as f32, x },
+        }
+        if self.cfg.d > 0.0 {
+            let i = self.terms.len() - 1;
+            out[i] = TermWeight { geometric: (self.cfg.d / PI) as f32, x: 0.0 };
+        }
+    }
+
+    /// [`CookTorrance::lobe`] of up to [`LANES`] pairs `(wi[i], wo[i])`, each with its bits:
+    /// as array operations for a single distribution (`brdf::lobe_lanes`), pair by pair for a
+    /// mixture.
+    pub fn lobe_lanes<'a>(&'a self, wi: &'a [Vec3], wo: &'a [Vec3]) -> Lobes<'a> {
+        let c = &self.cfg;
+        let p = LobeParams {
+            distribution: &c.distribution,
+            masking: c.masking,
+            g1: c.g1,
+            ct1982: c.normalization == Normalization::Ct1982,
+            s: c.s,
+            max: MAX_LOBE,
+        };
+        Lobes { lanes: lobe_lanes(&p, wi, wo), ct: self, wi, wo }
+    }
+
     /// `s D G / norm` and cosθ_d at a direction pair (None below the horizon).
     pub fn lobe(&self, wi: Vec3, wo: Vec3) -> Option<(f64, f64)> {
         if !both_above(wi, wo) {
@@ -381,6 +424,25 @@ impl CookTorrance {
         };
         let value = c.s * value;
         Some((super::guard::at_most(super::guard::finite_or(value, 0.0), MAX_LOBE), v.dot(h).clamp(0.0, 1.0)))
+    }
+}
+
+/// [`CookTorrance::lobe_lanes`]: the lanes' lobes, or the pairs for the scalar lobe.
+pub struct Lobes<'a> {
+    lanes: Option<LobeLanes>,
+    ct: &'a CookTorrance,
+    wi: &'a [Vec3],
+    wo: &'a [Vec3],
+}
+
+impl Lobes<'_> {
+    /// Pair `i`'s `lobe` (`None` below the horizon).
+    #[inline(always)]
+    pub fn at(&self, i: usize) -> Option<(f64, f64)> {
+        match &self.lanes {
+            Some(l) => l.ok[i].then(|| (l.value[i], l.cos_d[i])),
+            None => self.ct.lobe(self.wi[i], self.wo[i]),
+        }
     }
 }
 
@@ -424,23 +486,18 @@ impl Brdf for CookTorrance {
     }
 
     fn term_weights(&self, wi: Vec3, wo: Vec3, out: &mut [TermWeight]) {
-        out.fill(TermWeight::default());
-        let Some((spec, cos_d)) = self.lobe(wi, wo) else { return };
-        let x = cos_d as f32;
-        match &self.cfg.fresnel {
-            CtFresnel::Dielectric(eta) => {
-                out[0] = TermWeight { geometric: (spec * fresnel::dielectric(cos_d, *eta)) as f32, x };
+        self.weights_of_lobe(self.lobe(wi, wo), out);
+    }
+
+    fn term_weights_lanes(&self, wi: &[Vec3], wo: &[Vec3], out: &mut [[TermWeight; LANES]]) {
+        let lobes = self.lobe_lanes(wi, wo);
+        let n = self.terms.len();
+        for i in 0..wi.len().min(wo.len()).min(LANES) {
+            let mut w = [TermWeight::default(); MAX_TERMS];
+            self.weights_of_lobe(lobes.at(i), &mut w[..n]);
+            for (o, w) in out.iter_mut().zip(&w[..n]) {
+                o[i] = *w;
             }
-            CtFresnel::Schlick(_) => {
-                let w = fresnel::schlick_weight(cos_d);
-                out[0] = TermWeight { geometric: (spec * (1.0 - w)) as f32, x };
-                out[1] = TermWeight { geometric: (spec * w) as f32, x };
-            }
-            CtFresnel::Spectral(_) => out[0] = TermWeight { geometric: spec as f32, x },
-        }
-        if self.cfg.d > 0.0 {
-            let i = self.terms.len() - 1;
-            out[i] = TermWeight { geometric: (self.cfg.d / PI) as f32, x: 0.0 };
         }
     }
 

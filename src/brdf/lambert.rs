@@ -96,6 +96,13 @@ impl Brdf for Lambert {
         out[0] = TermWeight { geometric: if both_above(wi, wo) { self.scale() } else { 0.0 }, x: 0.0 };
     }
 
+    fn term_weights_lanes(&self, wi: &[Vec3], wo: &[Vec3], out: &mut [[TermWeight; super::LANES]]) {
+        let scale = self.scale();
+        for (i, (a, b)) in wi.iter().zip(wo).enumerate().take(super::LANES) {
+            out[0][i] = TermWeight { geometric: if both_above(*a, *b) { scale } else { 0.0 }, x: 0.0 };
+        }
+    }
+
     fn claims_energy_conservation(&self) -> bool {
         !self.raw
     }

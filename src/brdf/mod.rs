@@ -38,6 +38,7 @@ pub mod hapke;
 pub mod htsg;
 pub mod lafortune;
 pub mod lambert;
+pub mod lobe_lanes;
 pub mod lommel_seeliger;
 pub mod metal_params;
 pub mod microfacet;
@@ -154,6 +155,9 @@ pub struct TermWeight {
 /// The most terms any model declares (lets callers use a stack array).
 pub const MAX_TERMS: usize = 8;
 
+/// Direction pairs per call of [`Brdf::term_weights_lanes`] (a packet of camera samples).
+pub const LANES: usize = 8;
+
 /// The interface every model implements.
 pub trait Brdf: Send + Sync + Debug {
     /// Registry id (kebab-case), e.g. `blinn-phong-normalized`.
@@ -168,6 +172,22 @@ pub trait Brdf: Send + Sync + Debug {
     /// Geometric weight and scalar argument of every term at (ω_i, ω_o);
     /// `out.len() == self.terms().len()`. λ-inside terms leave their entry at zero.
     fn term_weights(&self, wi: Vec3, wo: Vec3, out: &mut [TermWeight]);
+
+    /// [`term_weights`](Self::term_weights) of up to [`LANES`] direction pairs at once:
+    /// `out[t][i]` is term `t`'s weight at `(wi[i], wo[i])`, with the bits `term_weights` gives
+    /// it (`tests/brdf_lanes.rs`); lanes past `wi.len()` are left as they are. The default
+    /// calls `term_weights` pair by pair; a model overrides it where its lobe runs as array
+    /// operations over the lanes (the exact estimator shades a packet's lights through it).
+    fn term_weights_lanes(&self, wi: &[Vec3], wo: &[Vec3], out: &mut [[TermWeight; LANES]]) {
+        let n = self.terms().len();
+        for (i, (&a, &b)) in wi.iter().zip(wo).enumerate().take(LANES) {
+            let mut w = [TermWeight::default(); MAX_TERMS];
+            self.term_weights(a, b, &mut w[..n]);
+            for (o, w) in out.iter_mut().zip(&w[..n]) {
+                o[i] = *w;
+            }
+        }
+    }
 
     /// Per-wavelength value of a λ-inside term. Only models that declare one override it.
     fn eval_term_lanes(&self, term: usize, wi: Vec3, wo: Vec3, lambda: &[f32], out: &mut [f32]) {

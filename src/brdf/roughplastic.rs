@@ -182,10 +182,26 @@ impl RoughPlastic {
 
     /// (specular geometric weight F D G/(4 cos cos), diffuse geometric weight without ρ').
     fn weights(&self, wi: Vec3, wo: Vec3) -> Option<(f64, f64)> {
-        let (lobe, cos_d) = self.coating.lobe(wi, wo)?;
+        self.weights_of_lobe(self.coating.lobe(wi, wo)?, wi, wo)
+    }
+
+    /// [`RoughPlastic::weights`] from the coating's lobe `(D G/(4 cos cos), cosθ_d)` at the pair.
+    fn weights_of_lobe(&self, (lobe, cos_d): (f64, f64), wi: Vec3, wo: Vec3) -> Option<(f64, f64)> {
         let spec = lobe * fresnel::dielectric(cos_d, self.eta);
         let t = self.transmittance(wi.z as f64) * self.transmittance(wo.z as f64);
         Some((spec, t / (PI * self.eta * self.eta)))
+    }
+}
+
+impl RoughPlastic {
+    /// The two terms' weights from [`RoughPlastic::weights`] (`None`: both 0).
+    fn fill_weights(&self, weights: Option<(f64, f64)>, out: &mut [TermWeight]) {
+        out.fill(TermWeight::default());
+        if let Some((spec, diff)) = weights {
+            out[0].geometric = spec as f32;
+            out[1].geometric =
+                if self.nonlinear { diff as f32 } else { (diff / (1.0 - self.internal_reflectance)) as f32 };
+        }
     }
 }
 
@@ -211,11 +227,15 @@ impl Brdf for RoughPlastic {
     }
 
     fn term_weights(&self, wi: Vec3, wo: Vec3, out: &mut [TermWeight]) {
-        out.fill(TermWeight::default());
-        if let Some((spec, diff)) = self.weights(wi, wo) {
-            out[0].geometric = spec as f32;
-            out[1].geometric =
-                if self.nonlinear { diff as f32 } else { (diff / (1.0 - self.internal_reflectance)) as f32 };
+        self.fill_weights(self.weights(wi, wo), out);
+    }
+
+    fn term_weights_lanes(&self, wi: &[Vec3], wo: &[Vec3], out: &mut [[TermWeight; super::LANES]]) {
+        let lobes = self.coating.lobe_lanes(wi, wo);
+        for i in 0..wi.len().min(wo.len()).min(super::LANES) {
+            let mut w = [TermWeight::default(); 2];
+            self.fill_weights(lobes.at(i).and_then(|l| self.weights_of_lobe(l, wi[i], wo[i])), &mut w);
+            (out[0][i], out[1][i]) = (w[0], w[1]);
         }
     }
 

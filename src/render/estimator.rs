@@ -122,6 +122,16 @@ impl Estimator {
         Estimator::new(scene, &Plan::with_brdfs(scene, SpectralMode::Auto, plan.brdfs.clone()))
     }
 
+    /// The exact (`auto`) estimator, which shades a packet's lit lights together
+    /// ([`Exact::shade_lanes`]); `None` in the other modes.
+    #[inline]
+    pub(super) fn exact(&self) -> Option<&Exact> {
+        match self {
+            Estimator::Exact(e) => Some(e),
+            _ => None,
+        }
+    }
+
     /// Whether the estimator draws wavelengths per sample.
     #[inline]
     pub fn is_monte_carlo(&self) -> bool {
@@ -346,6 +356,59 @@ impl PerWavelength {
 }
 
 impl Exact {
+    /// [`Exact::shade`] of up to [`LANES`](crate::brdf::LANES) queries of one material without
+    /// texture lookups (ω_i `wi[i]` from light `lights[i]`, ω_o `wo[i]`), their term weights from
+    /// one [`Brdf::term_weights_lanes`] call: `out[i]` has the bits `shade` gives query `i`
+    /// (the same terms in the same order), and the counters count each query as `shade` does.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn shade_lanes(
+        &self,
+        brdf: &dyn Brdf,
+        material: usize,
+        (wi, wo): (&[Vec3], &[Vec3]),
+        lights: &[usize],
+        out: &mut [DVec3],
+        scratch: &mut Vec<f32>,
+        counters: &mut Counters,
+    ) {
+        use crate::brdf::{LANES, MAX_TERMS, TermWeight};
+        let terms = &self.pre.terms[material];
+        let mut w = [[TermWeight::default(); LANES]; MAX_TERMS];
+        let n = wi.len().min(LANES);
+        brdf.term_weights_lanes(&wi[..n], &wo[..n], &mut w[..terms.len()]);
+        counters.shading.brdf_evaluations += n as u64;
+        for i in 0..n {
+            let shape = self.light_shape[lights[i]];
+            let mut acc = DVec3::ZERO;
+            for (t, data) in terms.iter().enumerate() {
+                let w = w[t][i];
+                match data {
+                    TermData::Xyz(v) => {
+                        if w.geometric != 0.0 {
+                            acc += v[shape] * w.geometric as f64;
+                        }
+                    }
+                    TermData::Table(tabs) => {
+                        if w.geometric != 0.0 {
+                            let x = tabs[shape].lookup(w.x);
+                            acc += DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w.geometric as f64;
+                        }
+                    }
+                    TermData::Rule(rules) => {
+                        let (rule, lanes) = &rules[shape];
+                        scratch.resize(lanes.len(), 0.0);
+                        brdf.eval_term_lanes(t, wi[i], wo[i], lanes, scratch);
+                        counters.shading.per_wavelength_evaluations += lanes.len() as u64;
+                        for (k, f) in scratch.iter().enumerate() {
+                            acc += rule.weights[k] * *f as f64;
+                        }
+                    }
+                }
+            }
+            out[i] = acc;
+        }
+    }
+
     /// XYZ of `f_r(ω_i, ω_o) × S_norm` for the query's material and its light's shape with unit
     /// geometric factor, from the declared terms and the plan's precomputed data.
     #[inline]

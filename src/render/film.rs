@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use super::integrator::{CameraSample, Context, Deferred, LitLight, SampleValue, Seen, Stage};
+use super::integrator::{CameraSample, Context, Deferred, LightValues, LitLight, SampleValue, Seen, Stage};
 use super::spectral::Scratch;
 use super::stats::Counters;
 use super::{filter_apron, gaussian_weight};
@@ -98,6 +98,9 @@ struct Packets<'c, 'a, T> {
     lits: [Vec<LitLight>; LANES],
     /// The packet's shadow rays that wait for the BVH (tested together after the light phase).
     deferred: Deferred,
+    /// Whether the lit lights are shaded for the whole packet at once, and their values.
+    lanes: bool,
+    values: LightValues,
     scratch: Scratch,
     counters: Counters,
 }
@@ -113,6 +116,8 @@ impl<'c, 'a, T: Copy> Packets<'c, 'a, T> {
             stages: Default::default(),
             lits: Default::default(),
             deferred: Deferred::default(),
+            lanes: ctx.shades_lights_in_lanes(),
+            values: LightValues::default(),
             scratch: ctx.scratch(),
             counters: Counters::default(),
         }
@@ -143,11 +148,23 @@ impl<'c, 'a, T: Copy> Packets<'c, 'a, T> {
                 ctx.light_phase(cs, &self.seen[k], lit, defer, &mut self.scratch, &mut self.counters);
         }
         ctx.test_deferred(&mut self.deferred, &mut self.lits[..n]);
+        if self.lanes {
+            let (stages, seen, lits) = (&self.stages[..n], &self.seen[..n], &self.lits[..n]);
+            ctx.packet_light_values(
+                stages,
+                seen,
+                lits,
+                &mut self.values,
+                &mut self.scratch,
+                &mut self.counters,
+            );
+        }
         for (k, (tag, cs)) in self.packet.drain(..).enumerate() {
             let smp = match self.stages[k] {
                 Stage::Lit { material } => {
                     let (seen, lit) = (&self.seen[k], &self.lits[k]);
-                    ctx.shade_phase(&cs, seen, material, lit, &mut self.scratch, &mut self.counters)
+                    let values = self.lanes.then(|| self.values.of(k));
+                    ctx.shade_phase(&cs, seen, material, lit, values, &mut self.scratch, &mut self.counters)
                 }
                 Stage::Done(v) => v,
             };

@@ -31,9 +31,11 @@ use crate::geometry::{Frame, Hit, World};
 use crate::plan::Plan;
 use crate::scene::{Filter, Scene};
 
+mod lanes;
 mod sample;
 mod shadows;
 
+pub(super) use lanes::LightValues;
 pub(super) use sample::{CameraSample, Seen, Stage};
 pub(super) use shadows::{Deferred, Shadows};
 

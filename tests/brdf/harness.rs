@@ -13,6 +13,8 @@
 //!   Gauss–Kronrod, relative target 10⁻⁴; the estimate must be below the row's
 //!   `albedo_accuracy`; the integrator is proven in `albedo_integrator_on_known_lobes`);
 //! * `terms`: the term-decomposition identity `eval_from_terms` = `eval_lanes` to `terms_tol`;
+//! * `lanes`: `term_weights_lanes` gives every pair the bits of `term_weights`, in packets of 1 to
+//!   8 pairs, and leaves the lanes past a packet untouched;
 //! * `limits`: the row's named limits, each reported by name;
 //! * `oracle`: the fixture of a separately written Python f64 implementation
 //!   (`tools/oracles/*.py`), or the other test file that validates the model.
@@ -209,6 +211,10 @@ macro_rules! model_tests {
             $crate::harness::term_decomposition_identity(&ROW);
         }
         #[test]
+        fn lanes() {
+            $crate::harness::term_weights_lanes_bits(&ROW);
+        }
+        #[test]
         fn albedo() {
             $crate::harness::energy_conservation_where_claimed(&ROW);
         }
@@ -296,6 +302,49 @@ pub fn term_decomposition_identity(r: &Row) {
                     e[j],
                     t[j],
                     l[j]
+                );
+            }
+        }
+    }
+}
+
+/// `term_weights_lanes` has the bits of `term_weights` pair by pair, in packets of every length
+/// from 1 to 8, and leaves the lanes past a packet's length as they were.
+pub fn term_weights_lanes_bits(r: &Row) {
+    use prism::brdf::{LANES, MAX_TERMS, TermWeight};
+    let mut rng = Rng::new(9);
+    let bits = |w: &TermWeight| (w.geometric.to_bits(), w.x.to_bits());
+    let marker = TermWeight { geometric: -7.0, x: -7.0 };
+    for (desc, b) in instances(r, if FULL { 12 } else { 3 }, 10) {
+        let n = b.terms().len();
+        let all = pairs(&mut rng, if FULL { 2000 } else { 240 });
+        let mut len = 0;
+        let mut at = 0;
+        while at < all.len() {
+            len = len % LANES + 1;
+            let chunk = &all[at..(at + len).min(all.len())];
+            at += chunk.len();
+            let (wi, wo): (Vec<Vec3>, Vec<Vec3>) = chunk.iter().copied().unzip();
+            let mut out = [[marker; LANES]; MAX_TERMS];
+            b.term_weights_lanes(&wi, &wo, &mut out[..n]);
+            for (i, &(a, c)) in chunk.iter().enumerate() {
+                let mut one = [TermWeight::default(); MAX_TERMS];
+                b.term_weights(a, c, &mut one[..n]);
+                for t in 0..n {
+                    assert_eq!(
+                        bits(&out[t][i]),
+                        bits(&one[t]),
+                        "{desc}: term {t} at ({a},{c}), lane {i} of {}: lanes {:?}, one pair {:?}",
+                        chunk.len(),
+                        out[t][i],
+                        one[t]
+                    );
+                }
+            }
+            for row in &out[..n] {
+                assert!(
+                    row[chunk.len()..].iter().all(|w| bits(w) == bits(&marker)),
+                    "{desc}: a lane past the packet was written"
                 );
             }
         }

@@ -34,6 +34,17 @@ pub(in crate::render) struct Seen {
     view: Option<Result<View, ()>>,
 }
 
+impl Seen {
+    /// ω_o in the visible hit's shading frame (zero when nothing visible was hit).
+    #[inline(always)]
+    pub(in crate::render) fn wo_l(&self) -> Vec3 {
+        match &self.view {
+            Some(Ok(v)) => v.wo_l,
+            _ => Vec3::ZERO,
+        }
+    }
+}
+
 /// Where a sample stands after [`Context::light_phase`].
 #[derive(Clone, Copy, Debug)]
 pub(in crate::render) enum Stage {
@@ -186,7 +197,7 @@ impl Context<'_> {
         let mut lit = std::mem::take(&mut scratch.lit);
         let v = match self.light_phase(cs, &seen, &mut lit, None, scratch, counters) {
             Stage::Done(v) => v,
-            Stage::Lit { material } => self.shade_phase(cs, &seen, material, &lit, scratch, counters),
+            Stage::Lit { material } => self.shade_phase(cs, &seen, material, &lit, None, scratch, counters),
         };
         scratch.lit = lit;
         v
@@ -271,14 +282,17 @@ impl Context<'_> {
 
     /// The second part of a Phong-shaded sample's shading, after its [`Context::light_phase`]
     /// gathered `lit`: the BRDF under each lit light, the mirror delta lobe, lights with extent
-    /// and ambient light.
+    /// and ambient light. `values`: the lit lights' XYZ already estimated for the packet
+    /// ([`Context::packet_light_values`], one per entry of `lit`).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(in crate::render) fn shade_phase(
         &self,
         cs: &CameraSample,
         seen: &Seen,
         material: usize,
         lit: &[LitLight],
+        values: Option<&[DVec3]>,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> SampleValue {
@@ -298,9 +312,18 @@ impl Context<'_> {
             self.textures.point(sc, self.world, hit, film, counters)
         };
         let mut xyz = DVec3::ZERO;
-        for l in lit {
-            let q = LightQuery { material, brdf, light: l, wo: wo_l, texture: tex.as_ref() };
-            xyz += l.g * est.light_xyz(sc, q, &wl, scratch, counters);
+        match values {
+            Some(values) => {
+                for (l, v) in lit.iter().zip(values) {
+                    xyz += l.g * *v;
+                }
+            }
+            None => {
+                for l in lit {
+                    let q = LightQuery { material, brdf, light: l, wo: wo_l, texture: tex.as_ref() };
+                    xyz += l.g * est.light_xyz(sc, q, &wl, scratch, counters);
+                }
+            }
         }
         if has_delta {
             xyz += self.spikes(material, wo_l, lit, &wl, scratch, counters);
