@@ -143,10 +143,11 @@ impl<'c, 'a, T: Copy> Packets<'c, 'a, T> {
         }
         for k in 0..n {
             let (cs, lit) = (&self.packet[k].1, &mut self.lits[k]);
-            let defer = Some((&mut self.deferred, k));
-            self.stages[k] =
-                ctx.light_phase(cs, &self.seen[k], lit, defer, &mut self.scratch, &mut self.counters);
+            let (seen, scratch, counters) = (&self.seen[k], &mut self.scratch, &mut self.counters);
+            self.stages[k] = ctx.light_phase(cs, seen, lit, false, scratch, counters);
         }
+        let (stages, seen, lits) = (&self.stages[..n], &self.seen[..n], &mut self.lits[..n]);
+        ctx.gather_packet(stages, seen, lits, &mut self.deferred, &mut self.counters);
         ctx.test_deferred(&mut self.deferred, &mut self.lits[..n]);
         if self.lanes {
             let (stages, seen, lits) = (&self.stages[..n], &self.seen[..n], &self.lits[..n]);

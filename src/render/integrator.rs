@@ -195,7 +195,7 @@ impl<'a> Context<'a> {
         hit: &Hit,
         frame: &Frame,
         wo_l: Vec3,
-        mut shadows: Shadows,
+        shadows: Shadows,
         lit: &mut Vec<LitLight>,
         counters: &mut Counters,
     ) {
@@ -218,12 +218,9 @@ impl<'a> Context<'a> {
             if wi_l.z <= 0.0 {
                 continue;
             }
-            let blocked = match &mut shadows {
+            let blocked = match shadows {
                 Shadows::Skip => false,
                 Shadows::Now => self.blocked(hit, li, &ls, counters),
-                Shadows::Defer { queue, sample } => {
-                    self.blocked_or_deferred(hit, li, &ls, lit.len(), Some((&mut **queue, *sample)), counters)
-                }
             };
             if blocked {
                 continue;

@@ -7,7 +7,7 @@
 
 use glam::{DVec3, Vec3};
 
-use super::{Context, Deferred, LitLight, SampleValue, Shadows};
+use super::{Context, LitLight, SampleValue, Shadows};
 use crate::geometry::{Frame, Hit, Ray};
 use crate::render::estimator::LightQuery;
 use crate::render::sampler::PixelPattern;
@@ -35,6 +35,15 @@ pub(in crate::render) struct Seen {
 }
 
 impl Seen {
+    /// The visible hit, its shading frame and ω_o in it (`None`: a miss or an unseen back).
+    #[inline(always)]
+    pub(in crate::render) fn view(&self) -> Option<(&Hit, &Frame, Vec3)> {
+        match &self.view {
+            Some(Ok(v)) => Some((&v.hit, &v.frame, v.wo_l)),
+            _ => None,
+        }
+    }
+
     /// ω_o in the visible hit's shading frame (zero when nothing visible was hit).
     #[inline(always)]
     pub(in crate::render) fn wo_l(&self) -> Vec3 {
@@ -195,7 +204,7 @@ impl Context<'_> {
         counters: &mut Counters,
     ) -> SampleValue {
         let mut lit = std::mem::take(&mut scratch.lit);
-        let v = match self.light_phase(cs, &seen, &mut lit, None, scratch, counters) {
+        let v = match self.light_phase(cs, &seen, &mut lit, true, scratch, counters) {
             Stage::Done(v) => v,
             Stage::Lit { material } => self.shade_phase(cs, &seen, material, &lit, None, scratch, counters),
         };
@@ -205,7 +214,8 @@ impl Context<'_> {
 
     /// The first part of a sample's shading: a camera ray that sees a light with extent, misses,
     /// or sees a one-sided back, or a surface shaded flat or Gouraud, is done; a Phong-shaded
-    /// hit gathers the lights that reach it into `lit` (their shadow rays traced) and waits for
+    /// hit gathers the lights that reach it into `lit` (their shadow rays traced; with `gather`
+    /// false it leaves that to the packet's [`Context::gather_packet`]) and waits for
     /// [`Context::shade_phase`]. The pixel loop runs this phase for a whole packet before the
     /// next, so that the samples' light sampling and shadow rays overlap.
     #[inline(always)]
@@ -214,7 +224,7 @@ impl Context<'_> {
         cs: &CameraSample,
         seen: &Seen,
         lit: &mut Vec<LitLight>,
-        defer: Option<(&mut Deferred, usize)>,
+        gather: bool,
         scratch: &mut Scratch,
         counters: &mut Counters,
     ) -> Stage {
@@ -242,8 +252,9 @@ impl Context<'_> {
         if !matches!(self.surfaces[object], Surface::Phong) {
             return Stage::Done(self.shade_cached(film, (key, s), view, material, lit, scratch, counters));
         }
-        let shadows = defer.map_or(Shadows::Now, |(queue, sample)| Shadows::Defer { queue, sample });
-        self.gather_lights(hit, frame, wo_l, shadows, lit, counters);
+        if gather {
+            self.gather_lights(hit, frame, wo_l, Shadows::Now, lit, counters);
+        }
         Stage::Lit { material }
     }
 

@@ -16,16 +16,14 @@ use crate::render::emitter_hits::emitters_block;
 use crate::render::stats::Counters;
 use crate::scene::LightSample;
 
-/// Whether and when [`Context::gather_lights`] tests its lights' shadow rays.
-#[derive(Debug)]
-pub enum Shadows<'d> {
+/// Whether [`Context::gather_lights`] tests its lights' shadow rays (a packet's samples gather
+/// theirs in `Context::gather_packet`, which queues the BVH's for [`Context::test_deferred`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shadows {
     /// Not at all (Gouraud with per-pixel shadows tests them later).
     Skip,
     /// Each at once ([`Context::blocked`]).
     Now,
-    /// The BVH tests later, with the packet's others ([`Context::test_deferred`]), for the
-    /// packet's sample `sample`.
-    Defer { queue: &'d mut Deferred, sample: usize },
 }
 
 /// Shadow rays of a packet's samples waiting for their mesh test, with the lit light each
