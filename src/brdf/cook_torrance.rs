@@ -492,7 +492,19 @@ impl Brdf for CookTorrance {
     fn term_weights_lanes(&self, wi: &[Vec3], wo: &[Vec3], out: &mut [[TermWeight; LANES]]) {
         let lobes = self.lobe_lanes(wi, wo);
         let n = self.terms.len();
-        for i in 0..wi.len().min(wo.len()).min(LANES) {
+        let m = wi.len().min(wo.len()).min(LANES);
+        // a lone spectral-factor lobe (a conductor): `weights_of_lobe`'s one entry, lane by lane
+        if let (CtFresnel::Spectral(_), 1, Some(l)) = (&self.cfg.fresnel, n, &lobes.lanes) {
+            for i in 0..m {
+                out[0][i] = if l.ok[i] {
+                    TermWeight { geometric: l.value[i] as f32, x: l.cos_d[i] as f32 }
+                } else {
+                    TermWeight::default()
+                };
+            }
+            return;
+        }
+        for i in 0..m {
             let mut w = [TermWeight::default(); MAX_TERMS];
             self.weights_of_lobe(lobes.at(i), &mut w[..n]);
             for (o, w) in out.iter_mut().zip(&w[..n]) {

@@ -6,10 +6,12 @@
 //! and the guards) is one array operation over the lanes, in the scalar order; the scalar
 //! code's early returns become masks, and what has no array form (`exp`, `erfc`, the guards'
 //! counter) runs lane by lane through the same scalar functions. So every lane has the bits of
-//! `lobe` for its pair (`tests/brdf_lanes.rs`), and the lanes' square roots and divisions
-//! overlap instead of forming one dependent chain per pair. Compiled for the SSE2 baseline and,
-//! where the CPU has it ([`crate::simd`]), for AVX2; neither uses FMA. A mixture of slopes has
-//! no lane form here: [`lobe_lanes`] returns `None` and the caller runs the scalar lobe.
+//! `lobe` for its pair (`microfacet_lobe_lanes_have_the_scalar_bits` in `tests/brdf_models.rs`),
+//! and the lanes' square roots and divisions overlap instead of forming one dependent chain per
+//! pair. Compiled for the SSE2 baseline and, where the CPU has it ([`crate::simd`]), for AVX2,
+//! whose copy runs the common configurations in intrinsics (`brdf::lobe_avx2`); none uses FMA.
+//! A mixture of slopes has no lane form here: [`lobe_lanes`] returns `None` and the caller runs
+//! the scalar lobe.
 
 use std::f64::consts::PI;
 
@@ -101,7 +103,11 @@ pub fn lobe_lanes(p: &LobeParams, wi: &[Vec3], wo: &[Vec3]) -> Option<LobeLanes>
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn lobe_avx2(p: &LobeParams, ndf: &Ndf, wi: &[Vec3], wo: &[Vec3]) -> LobeLanes {
-    lobe_in(p, ndf, wi, wo)
+    // SAFETY: this copy runs only where the CPU has AVX2
+    match unsafe { super::lobe_avx2::lobe(p, ndf, wi, wo) } {
+        Some(l) => l,
+        None => lobe_in(p, ndf, wi, wo),
+    }
 }
 
 /// `half_vector_f64`'s `normalize_or_zero` of the f32 directions `w`, by coordinate.

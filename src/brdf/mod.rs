@@ -38,6 +38,8 @@ pub mod hapke;
 pub mod htsg;
 pub mod lafortune;
 pub mod lambert;
+#[cfg(target_arch = "x86_64")]
+mod lobe_avx2;
 pub mod lobe_lanes;
 pub mod lommel_seeliger;
 pub mod metal_params;
@@ -175,9 +177,10 @@ pub trait Brdf: Send + Sync + Debug {
 
     /// [`term_weights`](Self::term_weights) of up to [`LANES`] direction pairs at once:
     /// `out[t][i]` is term `t`'s weight at `(wi[i], wo[i])`, with the bits `term_weights` gives
-    /// it (`tests/brdf_lanes.rs`); lanes past `wi.len()` are left as they are. The default
-    /// calls `term_weights` pair by pair; a model overrides it where its lobe runs as array
-    /// operations over the lanes (the exact estimator shades a packet's lights through it).
+    /// it (every model's `::lanes` test, `tests/brdf/harness.rs`); lanes past `wi.len()` are
+    /// left as they are. The default calls `term_weights` pair by pair; a model overrides it
+    /// where its lobe runs as array operations over the lanes (the exact estimator shades a
+    /// packet's lights through it).
     fn term_weights_lanes(&self, wi: &[Vec3], wo: &[Vec3], out: &mut [[TermWeight; LANES]]) {
         let n = self.terms().len();
         for (i, (&a, &b)) in wi.iter().zip(wo).enumerate().take(LANES) {

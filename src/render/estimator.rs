@@ -377,35 +377,44 @@ impl Exact {
         let n = wi.len().min(LANES);
         brdf.term_weights_lanes(&wi[..n], &wo[..n], &mut w[..terms.len()]);
         counters.shading.brdf_evaluations += n as u64;
+        let mut shape = [0; LANES];
         for i in 0..n {
-            let shape = self.light_shape[lights[i]];
-            let mut acc = DVec3::ZERO;
-            for (t, data) in terms.iter().enumerate() {
-                let w = w[t][i];
-                match data {
-                    TermData::Xyz(v) => {
-                        if w.geometric != 0.0 {
-                            acc += v[shape] * w.geometric as f64;
+            shape[i] = self.light_shape[lights[i]];
+        }
+        let out = &mut out[..n];
+        out.fill(DVec3::ZERO);
+        // term by term, each pair's sum in the order of `shade`
+        for (t, data) in terms.iter().enumerate() {
+            let w = &w[t];
+            match data {
+                TermData::Xyz(v) => {
+                    for i in 0..n {
+                        if w[i].geometric != 0.0 {
+                            out[i] += v[shape[i]] * w[i].geometric as f64;
                         }
                     }
-                    TermData::Table(tabs) => {
-                        if w.geometric != 0.0 {
-                            let x = tabs[shape].lookup(w.x);
-                            acc += DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w.geometric as f64;
+                }
+                TermData::Table(tabs) => {
+                    for i in 0..n {
+                        if w[i].geometric != 0.0 {
+                            let x = tabs[shape[i]].lookup(w[i].x);
+                            out[i] +=
+                                DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w[i].geometric as f64;
                         }
                     }
-                    TermData::Rule(rules) => {
-                        let (rule, lanes) = &rules[shape];
+                }
+                TermData::Rule(rules) => {
+                    for i in 0..n {
+                        let (rule, lanes) = &rules[shape[i]];
                         scratch.resize(lanes.len(), 0.0);
                         brdf.eval_term_lanes(t, wi[i], wo[i], lanes, scratch);
                         counters.shading.per_wavelength_evaluations += lanes.len() as u64;
                         for (k, f) in scratch.iter().enumerate() {
-                            acc += rule.weights[k] * *f as f64;
+                            out[i] += rule.weights[k] * *f as f64;
                         }
                     }
                 }
             }
-            out[i] = acc;
         }
     }
 

@@ -26,6 +26,9 @@ use crate::render::spectral::Scratch;
 use crate::render::stats::Counters;
 use crate::scene::{LightKind, LightSample};
 
+// the pixel loop's packets (`geometry::packet::LANES` samples) are gathered and shaded here
+const _: () = assert!(crate::geometry::packet::LANES == LANES);
+
 /// The lit lights' XYZ of a packet's samples (with unit geometric factor): sample k's lit
 /// light j at `xyz[start[k] + j]`.
 #[derive(Debug, Default)]
