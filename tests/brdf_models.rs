@@ -109,7 +109,9 @@ fn integrator_known_lobes() -> R {
 /// bit, over every variant it distinguishes: D (Beckmann, GGX; isotropic and anisotropic; the
 /// mixture, which goes pair by pair), G (V-cavity, Smith separable and correlated, both G1
 /// forms), both normalisations, roughness down to the clamp and up to 10, every Fresnel; and
-/// the rough plastic coating built on it.
+/// the rough plastic coating built on it. Random, grazing and mirror pairs and directions that
+/// are not unit, finite or above the horizon, in packets of every length, through both copies
+/// of the lane kernels, which must take the guards the scalar lobe takes.
 #[test]
 fn microfacet_lobe_lanes_have_the_scalar_bits() {
     let mut sets: Vec<(&str, Vec<(&str, prism::brdf::ParamValue)>)> = Vec::new();
@@ -143,26 +145,63 @@ fn microfacet_lobe_lanes_have_the_scalar_bits() {
     }
     sets.push(("cook-torrance", vec![("distribution", t("mixture"))]));
     let mut rng = Rng::new(11);
-    let all = pairs(&mut rng, 1600);
-    for (id, set) in sets {
-        let desc = format!("{id} {set:?}");
-        let b = build(id, &set);
-        let n = b.terms().len();
-        for chunk in all.chunks(prism::brdf::LANES) {
-            let (wi, wo): (Vec<Vec3>, Vec<Vec3>) = chunk.iter().copied().unzip();
-            let mut out = [[prism::brdf::TermWeight::default(); prism::brdf::LANES]; prism::brdf::MAX_TERMS];
-            b.term_weights_lanes(&wi, &wo, &mut out[..n]);
-            for (i, &(a, c)) in chunk.iter().enumerate() {
-                let mut one = [prism::brdf::TermWeight::default(); prism::brdf::MAX_TERMS];
-                b.term_weights(a, c, &mut one[..n]);
-                for k in 0..n {
-                    let (x, y) = (out[k][i], one[k]);
-                    assert!(
-                        x.geometric.to_bits() == y.geometric.to_bits() && x.x.to_bits() == y.x.to_bits(),
-                        "{desc}: term {k} at ({a}, {c}): lanes {x:?}, scalar {y:?}"
-                    );
+    let mut all = pairs(&mut rng, 1600);
+    // and every pair of directions that are not unit, finite or above the horizon
+    let (inf, nan, tiny) = (f32::INFINITY, f32::NAN, f32::from_bits(1));
+    let odd = [
+        Vec3::Z,
+        Vec3::new(0.6, 0.0, 0.8),
+        Vec3::new(1.0, 0.0, 1e-38),
+        Vec3::new(0.0, 1.0, tiny),
+        Vec3::new(inf, 0.0, 1.0),
+        Vec3::new(inf, inf, inf),
+        Vec3::new(nan, 0.0, 1.0),
+        Vec3::splat(f32::MAX),
+        Vec3::splat(tiny),
+        Vec3::new(0.3, 0.4, -0.5),
+        Vec3::ZERO,
+        Vec3::new(-0.6, 1e-6, 0.8),
+    ];
+    all.extend(odd.iter().flat_map(|&a| odd.iter().map(move |&b| (a, b))));
+    let bits = |w: &prism::brdf::TermWeight| (w.geometric.to_bits(), w.x.to_bits());
+    let mut guards = 0;
+    // both copies of the lane kernels (AVX2 where the CPU has it, and the SSE2 baseline)
+    for baseline in [false, true] {
+        prism::simd::set_baseline_only(baseline);
+        for (id, set) in &sets {
+            let desc = format!("{id} {set:?}, {}", prism::simd::level().name());
+            let b = build(id, set);
+            let n = b.terms().len();
+            let (mut at, mut len) = (0, 0);
+            while at < all.len() {
+                // packets of every length, so that each kind of pair meets every lane
+                len = len % prism::brdf::LANES + 1;
+                let chunk = &all[at..(at + len).min(all.len())];
+                at += chunk.len();
+                let (wi, wo): (Vec<Vec3>, Vec<Vec3>) = chunk.iter().copied().unzip();
+                let mut out =
+                    [[prism::brdf::TermWeight::default(); prism::brdf::LANES]; prism::brdf::MAX_TERMS];
+                let g0 = prism::brdf::guard::count();
+                b.term_weights_lanes(&wi, &wo, &mut out[..n]);
+                let (g1, lanes_guards) = (prism::brdf::guard::count(), prism::brdf::guard::count() - g0);
+                for (i, &(a, c)) in chunk.iter().enumerate() {
+                    let mut one = [prism::brdf::TermWeight::default(); prism::brdf::MAX_TERMS];
+                    b.term_weights(a, c, &mut one[..n]);
+                    for k in 0..n {
+                        let (x, y) = (out[k][i], one[k]);
+                        assert_eq!(
+                            bits(&x),
+                            bits(&y),
+                            "{desc}: term {k} at ({a}, {c}): lanes {x:?}, scalar {y:?}"
+                        );
+                    }
                 }
+                let scalar_guards = prism::brdf::guard::count() - g1;
+                assert_eq!(lanes_guards, scalar_guards, "{desc}: guards taken at {chunk:?}");
+                guards += scalar_guards;
             }
         }
     }
+    prism::simd::set_baseline_only(false);
+    assert!(guards > 0, "the pairs must reach the lobe's guards");
 }

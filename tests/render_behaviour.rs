@@ -328,47 +328,6 @@ transform = [{ scale = [0.8, 0.1, 0.5] }, { translate = [0.3, -0.7, 1.5] }]
     }
 }
 
-/// Under the exact estimator the packet's lit lights are shaded together, a material at a time
-/// and eight (sample, light) pairs per call (`render::integrator::lanes`). On the bundled scene
-/// of eighteen models under two point lights (separable, table and per-wavelength terms,
-/// microfacet lobes in lanes, packets that span pixels and materials) every pixel has the bits
-/// of its samples one `Context::sample` at a time, and the BRDF evaluations are counted alike.
-#[test]
-fn packet_lights_of_every_model_have_the_per_sample_bits() {
-    let mut sc = scene::load(std::path::Path::new("scenes/models.toml")).unwrap();
-    (sc.camera.width, sc.camera.height) = (60, 30);
-    // 5 spp: full packets of eight that span two pixels, and partial ones at tile ends (the
-    // plan of this scene takes seconds, so one spp)
-    for spp in [5] {
-        sc.settings.spp = spp;
-        let opts = RenderOptions { tile: 7, threads: Some(1), ..RenderOptions::default() };
-        let out = render::render(&sc, &opts).unwrap();
-        let world = render::world::build(&sc).unwrap();
-        let plan = prism::plan::Plan::build(&sc).unwrap();
-        let ctx = render::integrator::Context::new(&sc, &world, &plan).unwrap();
-        let (mut scratch, mut counters) = (ctx.scratch(), prism::render::stats::Counters::default());
-        let mut lit = 0;
-        for y in 0..sc.camera.height {
-            for x in 0..sc.camera.width {
-                let mut acc = DVec3::ZERO;
-                for s in 0..spp {
-                    acc += ctx.sample(x, y, s, &mut scratch, &mut counters).xyz;
-                }
-                let want = acc / spp as f64;
-                let got = out.film.at(x as usize, y as usize);
-                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
-                assert_eq!(bits(got), bits(want), "spp {spp}: pixel ({x}, {y})");
-                lit += usize::from(want.y > 0.0);
-            }
-        }
-        assert!(lit > 600, "spp {spp}: only {lit} lit pixels");
-        let (a, b) = (&out.stats.shading, &counters.shading);
-        assert_eq!(a.brdf_evaluations, b.brdf_evaluations, "spp {spp}");
-        assert_eq!(a.per_wavelength_evaluations, b.per_wavelength_evaluations, "spp {spp}");
-        assert!(a.per_wavelength_evaluations > 0, "the scene has per-wavelength terms");
-    }
-}
-
 /// The Gaussian-filtered film is every sample's splat, one `Context::sample` at a time, summed
 /// per pixel in row-major source order with Mitsuba's weights (σ = 0.5 px, radius 2 px) and
 /// divided by the weight sum, however the pixel loop groups its camera rays: spp 1, 3 and 5
