@@ -5,6 +5,8 @@ interleaved run (conventions §5).
 Scenes (every one is a Mitsuba 3 XML that both renderers read as it is):
 * copper          tests/fixtures/mitsuba/rgb_copper.xml (64 spp);
 * plastic-copper  tools/bench/scenes/plastic_copper.xml (64 spp);
+* copper-closeup  tools/bench/scenes/copper_closeup.xml (the copper scene at a 14° field of view:
+                  the rough copper lobe in most pixels; 32 spp);
 * mesh            the generated 1,310,720-triangle displaced icosphere of benches/throughput.rs
                   (4 spp), written by `cargo bench --bench throughput -- --emit DIR`.
 (scenes/default.toml has no Mitsuba twin: `cargo bench --bench throughput` times it for prism.)
@@ -41,6 +43,7 @@ PRISM = os.environ.get("PRISM", os.path.join(ROOT, "target", "release", "prism")
 SCENES = {
     "copper": (os.path.join(ROOT, "tests", "fixtures", "mitsuba", "rgb_copper.xml"), 64),
     "plastic-copper": (os.path.join(ROOT, "tools", "bench", "scenes", "plastic_copper.xml"), 64),
+    "copper-closeup": (os.path.join(ROOT, "tools", "bench", "scenes", "copper_closeup.xml"), 32),
     "mesh": (None, 4),  # written into the temporary folder by the bench's --emit
 }
 SCALAR = ["scalar_spectral", "scalar_rgb"]

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- prism: a metal close-up for the throughput measurements (docs/convergence.md, item 11): the
+<!-- prism: a metal close-up for the throughput measurements (docs/throughput.md, item 11): the
      copper scene of tests/fixtures/mitsuba/rgb_copper.xml at a 14° field of view, so that the
      rough copper sphere (Beckmann alpha 0.2, a microfacet lobe per sample) fills most of the
      frame. -->
