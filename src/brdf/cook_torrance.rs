@@ -40,7 +40,6 @@ use glam::Vec3;
 
 use super::conductor::ConductorFresnel;
 use super::fresnel::{self, DielectricFresnel, DielectricFresnelFromF0};
-use super::lobe_lanes::{LobeLanes, LobeParams, lobe_lanes};
 use super::microfacet::{Distribution, G1Form, Masking, Ndf, NdfKind, half_vector_f64};
 use super::{
     Brdf, LANES, MAX_TERMS, MetalUse, ModelInfo, ParamSpec, Params, ScalarSpectral, Term, TermWeight,
@@ -394,22 +393,6 @@ impl CookTorrance {
         }
     }
 
-    /// [`CookTorrance::lobe`] of up to [`LANES`] pairs `(wi[i], wo[i])`, each with its bits:
-    /// as array operations for a single distribution (`brdf::lobe_lanes`), pair by pair for a
-    /// mixture.
-    pub fn lobe_lanes<'a>(&'a self, wi: &'a [Vec3], wo: &'a [Vec3]) -> Lobes<'a> {
-        let c = &self.cfg;
-        let p = LobeParams {
-            distribution: &c.distribution,
-            masking: c.masking,
-            g1: c.g1,
-            ct1982: c.normalization == Normalization::Ct1982,
-            s: c.s,
-            max: MAX_LOBE,
-        };
-        Lobes { lanes: lobe_lanes(&p, wi, wo), ct: self, wi, wo }
-    }
-
     /// `s D G / norm` and cosθ_d at a direction pair (None below the horizon).
     pub fn lobe(&self, wi: Vec3, wo: Vec3) -> Option<(f64, f64)> {
         if !both_above(wi, wo) {
@@ -424,25 +407,6 @@ impl CookTorrance {
         };
         let value = c.s * value;
         Some((super::guard::at_most(super::guard::finite_or(value, 0.0), MAX_LOBE), v.dot(h).clamp(0.0, 1.0)))
-    }
-}
-
-/// [`CookTorrance::lobe_lanes`]: the lanes' lobes, or the pairs for the scalar lobe.
-pub struct Lobes<'a> {
-    lanes: Option<LobeLanes>,
-    ct: &'a CookTorrance,
-    wi: &'a [Vec3],
-    wo: &'a [Vec3],
-}
-
-impl Lobes<'_> {
-    /// Pair `i`'s `lobe` (`None` below the horizon).
-    #[inline(always)]
-    pub fn at(&self, i: usize) -> Option<(f64, f64)> {
-        match &self.lanes {
-            Some(l) => l.ok[i].then(|| (l.value[i], l.cos_d[i])),
-            None => self.ct.lobe(self.wi[i], self.wo[i]),
-        }
     }
 }
 
@@ -494,7 +458,7 @@ impl Brdf for CookTorrance {
         let n = self.terms.len();
         let m = wi.len().min(wo.len()).min(LANES);
         // a lone spectral-factor lobe (a conductor): `weights_of_lobe`'s one entry, lane by lane
-        if let (CtFresnel::Spectral(_), 1, Some(l)) = (&self.cfg.fresnel, n, &lobes.lanes) {
+        if let (CtFresnel::Spectral(_), 1, Some(l)) = (&self.cfg.fresnel, n, lobes.lanes()) {
             for i in 0..m {
                 out[0][i] = if l.ok[i] {
                     TermWeight { geometric: l.value[i] as f32, x: l.cos_d[i] as f32 }

@@ -18,6 +18,7 @@ use std::f64::consts::PI;
 use glam::Vec3;
 
 use super::LANES;
+use super::cook_torrance::{CookTorrance, MAX_LOBE, Normalization};
 use super::guard;
 use super::microfacet::{
     Distribution, G1Form, Masking, Ndf, NdfKind, beckmann_g1_rational, beckmann_lambda, ggx_lambda,
@@ -304,6 +305,49 @@ fn g_lanes(ndf: &Ndf, masking: Masking, form: G1Form, l: &V3, v: &V3, h: &V3, ok
                     1.0 / (1.0 + ll[i] + lv[i])
                 }
             })
+        }
+    }
+}
+
+impl CookTorrance {
+    /// [`CookTorrance::lobe`] of up to [`LANES`] pairs `(wi[i], wo[i])`, each with its bits:
+    /// as array operations for a single distribution (`brdf::lobe_lanes`), pair by pair for a
+    /// mixture.
+    pub fn lobe_lanes<'a>(&'a self, wi: &'a [Vec3], wo: &'a [Vec3]) -> Lobes<'a> {
+        let c = self.config();
+        let p = LobeParams {
+            distribution: &c.distribution,
+            masking: c.masking,
+            g1: c.g1,
+            ct1982: c.normalization == Normalization::Ct1982,
+            s: c.s,
+            max: MAX_LOBE,
+        };
+        Lobes { lanes: lobe_lanes(&p, wi, wo), ct: self, wi, wo }
+    }
+}
+
+/// [`CookTorrance::lobe_lanes`]: the lanes' lobes, or the pairs for the scalar lobe.
+pub struct Lobes<'a> {
+    lanes: Option<LobeLanes>,
+    ct: &'a CookTorrance,
+    wi: &'a [Vec3],
+    wo: &'a [Vec3],
+}
+
+impl Lobes<'_> {
+    /// The lanes' lobes (`None`: a mixture, evaluated pair by pair in [`Lobes::at`]).
+    #[inline(always)]
+    pub fn lanes(&self) -> Option<&LobeLanes> {
+        self.lanes.as_ref()
+    }
+
+    /// Pair `i`'s `lobe` (`None` below the horizon).
+    #[inline(always)]
+    pub fn at(&self, i: usize) -> Option<(f64, f64)> {
+        match &self.lanes {
+            Some(l) => l.ok[i].then(|| (l.value[i], l.cos_d[i])),
+            None => self.ct.lobe(self.wi[i], self.wo[i]),
         }
     }
 }
