@@ -208,16 +208,7 @@ impl<'a> Context<'a> {
                 continue;
             }
             let ls = light.sample(hit.p.as_dvec3());
-            let wi = ls.wi.as_vec3();
-            // a light below the facet is the facets' self-shadowing; with the terminator fix a
-            // shadow ray from the smooth surface decides instead
-            if hit.ng.dot(wi) <= 0.0 && !self.terminator_fix(hit) {
-                continue;
-            }
-            let wi_l = frame.to_local(wi);
-            if wi_l.z <= 0.0 {
-                continue;
-            }
+            let Some(wi_l) = self.reaching(hit, frame, &ls) else { continue };
             let blocked = match shadows {
                 Shadows::Skip => false,
                 Shadows::Now => self.blocked(hit, li, &ls, counters),
@@ -227,6 +218,20 @@ impl<'a> Context<'a> {
             }
             lit.push(LitLight { light: li, wi_l, g: ls.value * wi_l.z as f64, distance: ls.distance });
         }
+    }
+
+    /// ω_i in the shading frame of the light sampled at `hit` as `ls`, if the light is above
+    /// the facet and the frame's horizon (before any shadow ray).
+    #[inline(always)]
+    pub(super) fn reaching(&self, hit: &Hit, frame: &Frame, ls: &crate::scene::LightSample) -> Option<Vec3> {
+        let wi = ls.wi.as_vec3();
+        // a light below the facet is the facets' self-shadowing; with the terminator fix a
+        // shadow ray from the smooth surface decides instead
+        if hit.ng.dot(wi) <= 0.0 && !self.terminator_fix(hit) {
+            return None;
+        }
+        let wi_l = frame.to_local(wi);
+        (wi_l.z > 0.0).then_some(wi_l)
     }
 
     /// The mirror delta lobe of `material` seen from `wo_l` under the lit lights `lit` (see the

@@ -97,14 +97,7 @@ impl Context<'_> {
                     Some(ls) => ls,
                     None => light.sample(hit.p.as_dvec3()),
                 };
-                let wi = ls.wi.as_vec3();
-                if hit.ng.dot(wi) <= 0.0 && !self.terminator_fix(hit) {
-                    continue;
-                }
-                let wi_l = frame.to_local(wi);
-                if wi_l.z <= 0.0 {
-                    continue;
-                }
+                let Some(wi_l) = self.reaching(hit, frame, &ls) else { continue };
                 let lit = &mut lits[k];
                 if self.blocked_or_deferred(hit, li, &ls, lit.len(), Some((&mut *deferred, k)), counters) {
                     continue;
