@@ -16,7 +16,7 @@
 //!   pairs per call. Each pair's XYZ has the bits of `Estimator::light_xyz` for it, and the
 //!   shade phase sums them in the order of the lit lights.
 //!
-//! So the image has the bits of one sample at a time (`tests/render_behaviour.rs`).
+//! So the image has the bits of one sample at a time (`tests/render_packets.rs`).
 
 use glam::{DVec3, Vec3};
 
