@@ -25,10 +25,11 @@ use std::sync::Arc;
 use crate::brdf::{Brdf, ScalarSpectral};
 use crate::error::{Error, InputError};
 use crate::plan::precompute::TermData;
+use crate::plan::table::XyzTable;
 use crate::plan::{Plan, Precompute, Precomputed};
 use crate::scene::{Scene, SpectralMode};
-use crate::spectrum::Spectrum;
 use crate::spectrum::sampling::stratified_u;
+use crate::spectrum::{QuadratureRule, Spectrum};
 
 /// One (shading point, light) pair to estimate: the material, the lit light (its index and ω_i
 /// in the shading frame) and ω_o in the same frame.
@@ -397,21 +398,14 @@ impl Exact {
                 TermData::Table(tabs) => {
                     for i in 0..n {
                         if w[i].geometric != 0.0 {
-                            let x = tabs[shape[i]].lookup(w[i].x);
-                            out[i] +=
-                                DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w[i].geometric as f64;
+                            out[i] += table_xyz(&tabs[shape[i]], w[i]);
                         }
                     }
                 }
                 TermData::Rule(rules) => {
                     for i in 0..n {
-                        let (rule, lanes) = &rules[shape[i]];
-                        scratch.resize(lanes.len(), 0.0);
-                        brdf.eval_term_lanes(t, wi[i], wo[i], lanes, scratch);
-                        counters.shading.per_wavelength_evaluations += lanes.len() as u64;
-                        for (k, f) in scratch.iter().enumerate() {
-                            out[i] += rule.weights[k] * *f as f64;
-                        }
+                        let rule = &rules[shape[i]];
+                        add_rule(&mut out[i], rule, (brdf, t, wi[i], wo[i]), scratch, counters);
                     }
                 }
             }
@@ -451,20 +445,36 @@ impl Exact {
             }
             TermData::Table(tabs) => {
                 if w.geometric != 0.0 {
-                    let x = tabs[shape].lookup(w.x);
-                    acc += DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w.geometric as f64;
+                    acc += table_xyz(&tabs[shape], w);
                 }
             }
-            TermData::Rule(rules) => {
-                let (rule, lanes) = &rules[shape];
-                scratch.resize(lanes.len(), 0.0);
-                brdf.eval_term_lanes(t, wi, wo, lanes, scratch);
-                counters.shading.per_wavelength_evaluations += lanes.len() as u64;
-                for (k, f) in scratch.iter().enumerate() {
-                    acc += rule.weights[k] * *f as f64;
-                }
-            }
+            TermData::Rule(rules) => add_rule(&mut acc, &rules[shape], (brdf, t, wi, wo), scratch, counters),
         });
         acc
+    }
+}
+
+/// An XYZ(x) table term's value at weight `w`: `XYZ(w.x) · w.geometric`.
+#[inline(always)]
+fn table_xyz(table: &XyzTable, w: crate::brdf::TermWeight) -> DVec3 {
+    let x = table.lookup(w.x);
+    DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64) * w.geometric as f64
+}
+
+/// A λ-inside term under its K-node rule, added node by node to `acc`: the BRDF's term `t` at
+/// the rule's wavelengths times the rule's XYZ weights (counted per wavelength).
+#[inline(always)]
+fn add_rule(
+    acc: &mut DVec3,
+    (rule, lanes): &(Arc<QuadratureRule>, Vec<f32>),
+    (brdf, t, wi, wo): (&dyn Brdf, usize, Vec3, Vec3),
+    scratch: &mut Vec<f32>,
+    counters: &mut Counters,
+) {
+    scratch.resize(lanes.len(), 0.0);
+    brdf.eval_term_lanes(t, wi, wo, lanes, scratch);
+    counters.shading.per_wavelength_evaluations += lanes.len() as u64;
+    for (k, f) in scratch.iter().enumerate() {
+        *acc += rule.weights[k] * *f as f64;
     }
 }
