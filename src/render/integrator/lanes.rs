@@ -93,13 +93,19 @@ impl Context<'_> {
             let samples = light_samples(light, &p);
             for k in 0..n {
                 let Some((hit, frame, _)) = seen[k].view().filter(|_| on[k]) else { continue };
-                let ls = match samples[k] {
+                // read in place: a copy's 16-byte stores would stall the unaligned load of
+                // `wi.y, wi.z` that `reaching` begins with (no store-to-load forwarding)
+                let sampled;
+                let ls = match &samples[k] {
                     Some(ls) => ls,
-                    None => light.sample(hit.p.as_dvec3()),
+                    None => {
+                        sampled = light.sample(hit.p.as_dvec3());
+                        &sampled
+                    }
                 };
-                let Some(wi_l) = self.reaching(hit, frame, &ls) else { continue };
+                let Some(wi_l) = self.reaching(hit, frame, ls) else { continue };
                 let lit = &mut lits[k];
-                if self.blocked_or_deferred(hit, li, &ls, lit.len(), Some((&mut *deferred, k)), counters) {
+                if self.blocked_or_deferred(hit, li, ls, lit.len(), Some((&mut *deferred, k)), counters) {
                     continue;
                 }
                 lit.push(LitLight { light: li, wi_l, g: ls.value * wi_l.z as f64, distance: ls.distance });
