@@ -121,6 +121,12 @@ impl AnalyticShape {
     /// The nearest `t` in `(ray.t_min, ray.t_max)` where the ray meets the surface.
     #[inline]
     pub fn intersect_t(&self, ray: &Ray) -> Option<f64> {
+        self.intersect_t_inlined(ray)
+    }
+
+    /// [`Self::intersect_t`] always inlined (for the shadow rays of `World::occluded_among`).
+    #[inline(always)]
+    pub(crate) fn intersect_t_inlined(&self, ray: &Ray) -> Option<f64> {
         let pre = self.pretest(ray);
         if pre == Pretest::Missed {
             return None;

@@ -324,18 +324,24 @@ impl World {
 
     /// [`World::occluded_ray`] tested against the set `among` alone: the same answer whenever
     /// the objects left out cannot block `ray` (what `plan::shadows` proves of its lists).
+    ///
+    /// Always inlined, with the shape test: a shadow ray made just before would otherwise go
+    /// through the stack, and the test's 16-byte load of `d.y, d.z, t_min, t_max` wait on the
+    /// maker's narrower stores (no store-to-load forwarding).
+    #[inline(always)]
     pub fn occluded_among(&self, ray: &Ray, among: &Occluders) -> bool {
         if !ray.is_valid() {
             return false;
         }
-        among.analytic.iter().any(|&k| self.analytic[k as usize].1.intersect_t(ray).is_some())
+        among.analytic.iter().any(|&k| self.analytic[k as usize].1.intersect_t_inlined(ray).is_some())
             || (among.bvh && self.bvh.as_ref().is_some_and(|b| b.occluded(ray)))
     }
 
     /// The analytic part of [`World::occluded_among`]: whether a shape of `among` blocks `ray`.
+    #[inline(always)]
     pub fn occluded_by_shapes(&self, ray: &Ray, among: &Occluders) -> bool {
         ray.is_valid()
-            && among.analytic.iter().any(|&k| self.analytic[k as usize].1.intersect_t(ray).is_some())
+            && among.analytic.iter().any(|&k| self.analytic[k as usize].1.intersect_t_inlined(ray).is_some())
     }
 
     /// The mesh part of [`World::occluded_among`] for each of `rays` (`out[i]`: whether a
