@@ -295,11 +295,27 @@ fn div_lanes(x: &mut [f64; BATCH], d: &Len) {
     }
 }
 
+/// [`PixelPattern::uniform`] of samples `s` in `dimension` (`key` the pattern's).
+#[inline(always)]
+fn uniform_lanes(key: u64, s: &[u32; BATCH], dimension: u32) -> [f64; BATCH] {
+    let mut u = [0.0; BATCH];
+    for k in 0..BATCH {
+        let h = splitmix64(key ^ (((s[k] as u64) << 32) | dimension as u64));
+        u[k] = (h >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+    }
+    u
+}
+
 /// Samples `s0 … s0 + count − 1` of `pat` (n > 1, all below n) into the first `count` lanes:
 /// [`PixelPattern::position`] per lane (the other lanes repeat sample `s0`).
 #[inline(always)]
 fn batch(pat: &PixelPattern, s0: u32, count: usize, out: &mut [(f64, f64); BATCH]) {
-    let mut s: [u32; BATCH] = std::array::from_fn(|k| if k < count { s0 + k as u32 } else { s0 });
+    // plain loops, not `std::array::from_fn`: LLVM may leave a `from_fn` out of line, and then
+    // as baseline code outside the AVX2 copy
+    let mut s = [s0; BATCH];
+    for (k, s) in s.iter_mut().enumerate().take(count) {
+        *s = s0 + k as u32;
+    }
     permute_lanes(&mut s, pat.n, pat.keys[0]);
     let (mut col, mut row) = ([0u32; BATCH], [0u32; BATCH]);
     for k in 0..BATCH {
@@ -312,19 +328,20 @@ fn batch(pat: &PixelPattern, s0: u32, count: usize, out: &mut [(f64, f64); BATCH
     let (mut sx, mut sy) = (col, row);
     permute_lanes(&mut sx, pat.m, pat.keys[1]);
     permute_lanes(&mut sy, pat.k, pat.keys[2]);
-    let uniform = |d: u32| -> [f64; BATCH] {
-        std::array::from_fn(|k| {
-            let h = splitmix64(pat.key ^ (((s[k] as u64) << 32) | d as u64));
-            (h >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-        })
-    };
-    let (jx, jy) = (uniform(pat.dimension), uniform(pat.dimension + 100));
-    let mut fx: [f64; BATCH] = std::array::from_fn(|k| sy[k] as f64 + jx[k]);
-    let mut fy: [f64; BATCH] = std::array::from_fn(|k| sx[k] as f64 + jy[k]);
+    let (jx, jy) =
+        (uniform_lanes(pat.key, &s, pat.dimension), uniform_lanes(pat.key, &s, pat.dimension + 100));
+    let (mut fx, mut fy) = ([0.0f64; BATCH], [0.0f64; BATCH]);
+    for k in 0..BATCH {
+        fx[k] = sy[k] as f64 + jx[k];
+        fy[k] = sx[k] as f64 + jy[k];
+    }
     div_lanes(&mut fx, &pat.k);
     div_lanes(&mut fy, &pat.m);
-    let mut x: [f64; BATCH] = std::array::from_fn(|k| col[k] as f64 + fx[k]);
-    let mut y: [f64; BATCH] = std::array::from_fn(|k| row[k] as f64 + fy[k]);
+    let (mut x, mut y) = ([0.0f64; BATCH], [0.0f64; BATCH]);
+    for k in 0..BATCH {
+        x[k] = col[k] as f64 + fx[k];
+        y[k] = row[k] as f64 + fy[k];
+    }
     div_lanes(&mut x, &pat.m);
     div_lanes(&mut y, &pat.k);
     for k in 0..BATCH {
