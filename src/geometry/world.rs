@@ -223,7 +223,9 @@ impl World {
         let pick = std::array::from_fn(|i| i < n && best[i].is_some() && !mesh_nearer(i));
         for (i, o) in out.iter_mut().enumerate() {
             if !pick[i] {
-                *o = self.closest_of(meshes[i], None);
+                // a miss written as such: copying closest_of's whole answer out of the stack
+                // waited on stores of other widths there
+                *o = meshes[i].and_then(|m| self.closest_of(Some(m), None));
             }
         }
         let picked = packet::Picked {
