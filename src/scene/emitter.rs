@@ -235,6 +235,10 @@ impl EmitterShape {
     }
 
     /// The nearest intersection of the ray `o + t·d`, `t_min < t < t_max` (f64).
+    ///
+    /// Always inlined: out of line, `o` and `d` went through the stack, and its 16-byte loads
+    /// of them waited on the caller's 8-byte stores (no store-to-load forwarding).
+    #[inline(always)]
     pub fn intersect(&self, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> Option<ShapeHit> {
         match *self {
             EmitterShape::Sphere { center, radius } => {
