@@ -316,11 +316,14 @@ impl Context<'_> {
         let wl = est.wavelengths(sc, key, s, self.spp());
         let brdf = self.plan.brdfs[material].as_ref();
         let pt = crate::render::direct::ShadingPoint { hit, frame, wo_l, material, brdf, wl: &wl };
-        // no call at all in a scene without textures (nor below without lights with extent)
+        // no call at all in a scene without textures (nor below without lights with extent),
+        // and no drop either: the point is held only where it was looked up
+        let looked_up;
         let tex = if self.textures.is_empty() {
             None
         } else {
-            self.textures.point(sc, self.world, hit, film, counters)
+            looked_up = self.textures.point(sc, self.world, hit, film, counters);
+            looked_up.as_ref()
         };
         let mut xyz = DVec3::ZERO;
         match values {
@@ -331,7 +334,7 @@ impl Context<'_> {
             }
             None => {
                 for l in lit {
-                    let q = LightQuery { material, brdf, light: l, wo: wo_l, texture: tex.as_ref() };
+                    let q = LightQuery { material, brdf, light: l, wo: wo_l, texture: tex };
                     xyz += l.g * est.light_xyz(sc, q, &wl, scratch, counters);
                 }
             }
