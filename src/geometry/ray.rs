@@ -73,9 +73,9 @@ impl Ray {
 /// projection of its error box onto `n`, to the side of `w`, then round each coordinate one
 /// more ulp away from `p` so that the rounding of `p + offset` cannot bring it back into the box.
 ///
-/// Always inlined: called out of line, its vectors went through the stack, and the callee's
-/// 8-byte load of a vector's `y, z` waited on the caller's separate 4-byte stores (no
-/// store-to-load forwarding), a twentieth of a point-lit render's time.
+/// Always inlined: called out of line, its vectors go through the stack, and the callee's
+/// 8-byte load of a vector's `y, z` waits on the caller's separate 4-byte stores (no
+/// store-to-load forwarding): about 5 % of a point-lit render's time (docs/throughput.md item 12).
 #[inline(always)]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     let d = n.abs().dot(p_error);

@@ -224,7 +224,7 @@ impl World {
         for (i, o) in out.iter_mut().enumerate() {
             if !pick[i] {
                 // a miss written as such: copying closest_of's whole answer out of the stack
-                // waited on stores of other widths there
+                // would wait on stores of other widths there (docs/throughput.md item 12)
                 *o = meshes[i].and_then(|m| self.closest_of(Some(m), None));
             }
         }
@@ -328,8 +328,8 @@ impl World {
     /// the objects left out cannot block `ray` (what `plan::shadows` proves of its lists).
     ///
     /// Always inlined, with the shape test: a shadow ray made just before would otherwise go
-    /// through the stack, and the test's 16-byte load of `d.y, d.z, t_min, t_max` wait on the
-    /// maker's narrower stores (no store-to-load forwarding).
+    /// through the stack, where the test's 16-byte load of `d.y, d.z, t_min, t_max` would wait on
+    /// the maker's narrower stores (no store-to-load forwarding; docs/throughput.md item 12).
     #[inline(always)]
     pub fn occluded_among(&self, ray: &Ray, among: &Occluders) -> bool {
         if !ray.is_valid() {

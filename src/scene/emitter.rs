@@ -236,8 +236,9 @@ impl EmitterShape {
 
     /// The nearest intersection of the ray `o + t·d`, `t_min < t < t_max` (f64).
     ///
-    /// Always inlined: out of line, `o` and `d` went through the stack, and its 16-byte loads
-    /// of them waited on the caller's 8-byte stores (no store-to-load forwarding).
+    /// Always inlined: out of line, `o` and `d` go through the stack, and its 16-byte loads of
+    /// them wait on the caller's 8-byte stores (no store-to-load forwarding; docs/throughput.md
+    /// item 12).
     #[inline(always)]
     pub fn intersect(&self, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> Option<ShapeHit> {
         match *self {
